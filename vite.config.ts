@@ -19,6 +19,7 @@ export default defineConfig({
       input: {
         main: fileURLToPath(new URL('./web/index.html', import.meta.url)),
         embed: fileURLToPath(new URL('./web/embed.html', import.meta.url)),
+        view3d: fileURLToPath(new URL('./web/view3d.html', import.meta.url)),
       },
     },
   },

@@ -8,7 +8,7 @@
 //   pending is restarted; the requests in flight reject with `worker-crashed`/`worker-hung`.
 // - Replies to ids that are no longer pending are dropped.
 import type { Problem, SolveOptions } from './problem';
-import type { ErrorWhere, PathResult, ProgressInfo, Request, Response, SolveRequest } from './protocol';
+import type { ErrorWhere, FlatProblemArrays, PathResult, ProgressInfo, Request, Response, SolveRequest } from './protocol';
 
 export interface VersionInfo {
   version: string;
@@ -113,6 +113,30 @@ export class SolverClient {
     } finally {
       if (this.solveId === id) this.solveId = null;
     }
+  }
+
+  /**
+   * Solve a problem given as the wasm API's arrays (the 3D page's problems); supersedes
+   * and cancels like `solve`.
+   */
+  async solveFlat(flat: FlatProblemArrays, onProgress?: (p: ProgressInfo) => void): Promise<PathResult> {
+    if (this.solveId !== null) this.abortSolve('superseded', 'a newer solve replaced this one');
+    const id = this.nextId++;
+    this.solveId = id;
+    try {
+      const r = await this.request({ type: 'solveFlat', id, flat }, onProgress);
+      if (r.type !== 'result') throw new Error(`unexpected reply ${r.type}`);
+      return toResult(r);
+    } finally {
+      if (this.solveId === id) this.solveId = null;
+    }
+  }
+
+  /** `baseline` for a problem given as the wasm API's arrays. */
+  async baselineFlat(flat: FlatProblemArrays, which: 'linear' | 'arap'): Promise<PathResult> {
+    const r = await this.request({ type: 'baselineFlat', id: this.nextId++, flat, which });
+    if (r.type !== 'result') throw new Error(`unexpected reply ${r.type}`);
+    return toResult(r);
   }
 
   /** A baseline path (linear blend or ARAP), same outputs as `solve`. */

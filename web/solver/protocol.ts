@@ -20,9 +20,22 @@ export interface SolveRequest {
   start?: Float64Array;
 }
 
+/**
+ * A problem already in the wasm API's arrays (`solve(quads, keys, nKeys, optionsJson)`):
+ * the 3D page flattens its own problems (`web/view3d/problem3.ts`, `"dim": 3` in the options).
+ */
+export interface FlatProblemArrays {
+  quads: Uint32Array;
+  keys: Float64Array;
+  nKeys: number;
+  optionsJson: string;
+}
+
 /** Page → worker. */
 export type Request =
   | { type: 'version'; id: number }
+  | { type: 'solveFlat'; id: number; flat: FlatProblemArrays }
+  | { type: 'baselineFlat'; id: number; flat: FlatProblemArrays; which: 'linear' | 'arap' }
   | { type: 'validate'; id: number; problem: Problem; options: SolveOptions }
   | SolveRequest
   | { type: 'baseline'; id: number; problem: Problem; options: SolveOptions; which: 'linear' | 'arap' }
@@ -58,8 +71,12 @@ export interface PathResult {
   nNodes: number;
   nFrames: number;
   nQuads: number;
-  /** nFrames × nNodes × 2, frame-major. */
+  /** nFrames × nNodes × dim, frame-major. */
   frames: Float64Array;
+  /** 2 or 3 (`MorphResult.dim`; 2 for a core without it). */
+  dim?: number;
+  /** dim 3: the shell directors, nFrames × nNodes × 3 (`MorphResult.directors()`). */
+  directors?: Float64Array;
   /** nFrames − 1 */
   stepEnergy: Float64Array;
   /** nFrames × nQuads: area / area in key 0 − 1. */

@@ -29,7 +29,47 @@ function errorReply(id: number | null, e: unknown, where?: string): Response {
   return msg;
 }
 
+/** Getters a 3D-capable core adds to `MorphResult` (read only when present). */
+interface MorphResult3 {
+  dim?: number;
+  directors?: () => Float64Array;
+}
+
+/** A getter the 3D result may lack (2D-only metrics): an empty array then. */
+function optional<T>(r: core.MorphResult, get: (r: core.MorphResult) => T, empty: T): T {
+  try {
+    return get(r);
+  } catch {
+    return empty;
+  }
+}
+
 function collect(r: core.MorphResult, kind: PathResult['kind'], workerMs: number): PathResult {
+  const r3 = r as unknown as MorphResult3;
+  if (typeof r3.dim === 'number' && r3.dim === 3) {
+    try {
+      return {
+        kind,
+        nNodes: r.nNodes,
+        nFrames: r.nFrames,
+        nQuads: r.nQuads,
+        dim: 3,
+        frames: r.frames(),
+        ...(typeof r3.directors === 'function' ? { directors: r3.directors.call(r) } : {}),
+        stepEnergy: r.stepEnergy(),
+        areaChange: optional(r, (r) => r.areaChange(), new Float64Array(0)),
+        inverted: r.inverted(),
+        energyDensity: optional(r, (r) => r.energyDensity(), new Float64Array(0)),
+        energy: r.energy,
+        worstAreaChange: optional(r, (r) => r.worstAreaChange, NaN),
+        report: JSON.parse(r.report()) as SolveReport,
+        pathJson: optional(r, (r) => r.pathJson(), ''),
+        workerMs,
+      };
+    } finally {
+      r.free();
+    }
+  }
   try {
     return {
       kind,
@@ -53,9 +93,9 @@ function collect(r: core.MorphResult, kind: PathResult['kind'], workerMs: number
 }
 
 function sendResult(id: number, result: PathResult): void {
-  const transfer = [result.frames, result.stepEnergy, result.areaChange, result.inverted, result.energyDensity].map(
-    (a) => a.buffer as ArrayBuffer,
-  );
+  const arrays = [result.frames, result.stepEnergy, result.areaChange, result.inverted, result.energyDensity];
+  if (result.directors) arrays.push(result.directors);
+  const transfer = arrays.map((a) => a.buffer as ArrayBuffer);
   post({ type: 'result', id, ...result }, transfer);
 }
 
@@ -95,6 +135,31 @@ function handle(req: Request): void {
         ? core.solveFrom(f.quads, f.keys, f.nKeys, f.optionsJson, req.start, progress)
         : core.solve(f.quads, f.keys, f.nKeys, f.optionsJson, progress);
       sendResult(req.id, collect(r, 'solve', performance.now() - t0));
+      return;
+    }
+    case 'solveFlat': {
+      const f = req.flat;
+      let last = -Infinity;
+      let lastLevel = -1;
+      const progress = (level: number, nLevels: number, steps: number, frames: number, iteration: number, energy: number): boolean => {
+        const now = performance.now();
+        if (level !== lastLevel || now - last >= PROGRESS_MS) {
+          last = now;
+          lastLevel = level;
+          post({ type: 'progress', id: req.id, level, nLevels, steps, frames, iteration, energy });
+        }
+        return true;
+      };
+      const t0 = performance.now();
+      const r = core.solve(f.quads, f.keys, f.nKeys, f.optionsJson, progress);
+      sendResult(req.id, collect(r, 'solve', performance.now() - t0));
+      return;
+    }
+    case 'baselineFlat': {
+      const f = req.flat;
+      const t0 = performance.now();
+      const r = core.baseline(f.quads, f.keys, f.nKeys, f.optionsJson, req.which);
+      sendResult(req.id, collect(r, req.which, performance.now() - t0));
       return;
     }
     case 'baseline': {

@@ -1,0 +1,739 @@
+// Actual Morph 3D: shell morphs of fine surfaces (the paper's §4.3–4.4): demos, solve in
+// the worker with progress and cancel, playback, physics vs linear blend, and a point-pair
+// picker that builds a coarse mesh on two surfaces. The core does the math (solve,
+// elevation maps, frame rebuild); this page draws.
+import '../styles.css';
+import './view3d.css';
+import * as THREE from 'three';
+import { Playback, type LoopMode } from '../playback/clock';
+import { bindKeys } from '../playback/keyboard';
+import { SolverClient, isSolverError } from '../solver/client';
+import type { PathResult, ProgressInfo } from '../solver/protocol';
+import { drawStepPlot, fmt, reportTable } from '../ui/plots';
+import { FineMesh, PatchMesh, boxOf } from './meshes';
+import { Picker, type Side } from './picker';
+import { Problem3Error, flatten3, keyFlat, nNodes, parseProblem3, type Problem3, type Vec3 } from './problem3';
+import * as S from './surface';
+import { Viewport } from './viewport';
+
+type Mode = 'view' | 'compare' | 'pick';
+
+interface Loaded {
+  id: string;
+  label: string;
+  /** Null: surfaces only (pick a mesh on them). */
+  problem: Problem3 | null;
+  /** Per key: its fine surface, if given. */
+  surfaces: (S.Mesh3 | null)[];
+  names: string[];
+}
+
+interface Solved {
+  problem: Problem3;
+  result: PathResult;
+  linear: PathResult | null;
+  detail: S.SurfaceDetail | null;
+  steps: number;
+}
+
+interface View3dDebug {
+  surfaceApi: boolean;
+  demo: string | null;
+  solves: number;
+  frame: number;
+  nFrames: number;
+  energy: number | null;
+  linearEnergy: number | null;
+  invertedCount: number | null;
+  nQuads: number;
+  nNodes: number;
+  detail: boolean;
+  error: { code: string; message: string } | null;
+  timings: { solveRoundTripMs?: number; solveWorkerMs?: number; linearWorkerMs?: number; detailMs?: number; surfaceAtMs?: number; loadMs?: number };
+  /** Draw key k's input shape in the main view instead of the path (null: the path again). */
+  showKey: (k: number | null) => void;
+  pick: () => { nodes: number; quads: number[][]; corners: number[]; pending: boolean };
+  /** Client position of a world point in pick view A (0) or B (1). */
+  pickClient: (side: Side, p: Vec3) => [number, number];
+  /** A few vertices of key k's fine surface (every `every`-th), for tests. */
+  surfaceVertices: (k: number, every: number) => Vec3[];
+  renders: () => number;
+}
+
+declare global {
+  interface Window {
+    __view3d: View3dDebug;
+  }
+}
+
+const $ = <T extends HTMLElement = HTMLElement>(sel: string): T => {
+  const el = document.querySelector<T>(sel);
+  if (!el) throw new Error(`missing ${sel}`);
+  return el;
+};
+
+// ---- demos: every web/demos/3d/<name>.json with its surfaces <name>-<k>.(obj|ply|gltf|glb) ----
+const FILES = import.meta.glob('../demos/3d/*', { query: '?url', import: 'default', eager: true }) as Record<string, string>;
+const LABELS: Record<string, { label: string; title: string; order: number }> = {
+  vase: { label: 'Disk → vase', title: 'The paper’s Fig. 6: a circular disk morphs into a vase (shell patches + elevation maps)', order: 0 },
+  heads: { label: 'Heads', title: 'The paper’s Fig. 5: one human head into another, on a cube-sphere shell mesh', order: 1 },
+};
+interface Demo3 {
+  id: string;
+  label: string;
+  title: string;
+  problemUrl: string;
+  surfaces: { url: string; name: string; format: S.SurfaceFormat }[];
+}
+const DEMOS: Demo3[] = Object.keys(FILES)
+  .map((p) => /\/([\w-]+)\.json$/.exec(p)?.[1])
+  .filter((id): id is string => !!id)
+  .map((id) => {
+    const surfaces = Object.keys(FILES)
+      .map((p) => ({ p, m: new RegExp(`/${id}-(\\d+)\\.(obj|ply|gltf|glb)$`, 'i').exec(p) }))
+      .filter((x) => x.m)
+      .sort((a, b) => Number(a.m![1]) - Number(b.m![1]))
+      .map((x) => ({ url: FILES[x.p]!, name: x.p.split('/').pop()!, format: x.m![2]!.toLowerCase() as S.SurfaceFormat }));
+    const l = LABELS[id] ?? { label: id, title: id, order: 9 };
+    return { id, label: l.label, title: l.title, problemUrl: FILES[`../demos/3d/${id}.json`]!, surfaces, order: l.order };
+  })
+  .sort((a, b) => a.order - b.order || a.id.localeCompare(b.id));
+
+// ---- page state ----
+const debug: View3dDebug = {
+  surfaceApi: false,
+  demo: null,
+  solves: 0,
+  frame: 0,
+  nFrames: 0,
+  energy: null,
+  linearEnergy: null,
+  invertedCount: null,
+  nQuads: 0,
+  nNodes: 0,
+  detail: false,
+  error: null,
+  timings: {},
+  showKey: (k) => {
+    keyShown = k;
+    drawFrame(pb.frame);
+    vSolve.render();
+  },
+  pick: () => ({ nodes: picker.nodes.length, quads: picker.quads.map((q) => [...q]), corners: [...picker.corners], pending: !!picker.pending }),
+  pickClient: (side, p) => picker.client(side, p),
+  surfaceVertices: (k, every) => {
+    const s = loaded?.surfaces[k];
+    const out: Vec3[] = [];
+    if (s) for (let i = 0; 3 * i < s.positions.length; i += every) out.push([s.positions[3 * i]!, s.positions[3 * i + 1]!, s.positions[3 * i + 2]!]);
+    return out;
+  },
+  renders: () => vSolve.renders,
+};
+window.__view3d = debug;
+
+const client = new SolverClient();
+const vSolve = new Viewport($('#host-solve'));
+const vLinear = new Viewport($('#host-linear'));
+vSolve.onCamera = () => vLinear.copyCamera(vSolve);
+vLinear.onCamera = () => vSolve.copyCamera(vLinear);
+const picker = new Picker($('#host-pick-a'), $('#host-pick-b'));
+const pb = new Playback();
+pb.mode = 'pingpong';
+
+let mode: Mode = 'view';
+let loaded: Loaded | null = null;
+let solved: Solved | null = null;
+let keyShown: number | null = null;
+let up = new THREE.Vector3(0, 1, 0);
+let loadGen = 0;
+let solveGen = 0;
+let pickedFor: Loaded | null = null;
+let bannerTimer: ReturnType<typeof setTimeout> | null = null;
+
+/** What one viewport draws: the coarse patches and, when there is one, a fine surface. */
+class ShapeView {
+  patch: PatchMesh | null = null;
+  fine: FineMesh | null = null;
+  private fineTris: Uint32Array | null = null;
+  constructor(readonly vp: Viewport) {}
+
+  reset(): void {
+    if (this.patch) (this.vp.root.remove(this.patch.group), this.patch.dispose());
+    if (this.fine) (this.vp.root.remove(this.fine.mesh), this.fine.dispose());
+    this.patch = null;
+    this.fine = null;
+    this.fineTris = null;
+  }
+
+  /** Coarse positions x (nNodes × 3 at offset) and optional fine vertex positions over `tris`. */
+  show(quads: Uint32Array, n: number, x: ArrayLike<number>, offset: number, fine: { tris: Uint32Array; pos: ArrayLike<number> } | null): void {
+    if (!this.patch || this.patch.nodes.geometry.getAttribute('position').count !== n || this.patch.quads !== quads) {
+      if (this.patch) (this.vp.root.remove(this.patch.group), this.patch.dispose());
+      this.patch = new PatchMesh(quads, n);
+      this.vp.root.add(this.patch.group);
+    }
+    this.patch.update(x, offset);
+    if (fine) {
+      if (!this.fine || this.fineTris !== fine.tris) {
+        if (this.fine) (this.vp.root.remove(this.fine.mesh), this.fine.dispose());
+        this.fine = new FineMesh(fine.tris, fine.pos.length / 3);
+        this.fineTris = fine.tris;
+        this.vp.root.add(this.fine.mesh);
+      }
+      this.fine.update(fine.pos);
+    }
+    const detail = !!fine && showDetail.checked;
+    if (this.fine) this.fine.mesh.visible = detail;
+    this.patch.surface.visible = !detail;
+    this.patch.edges.visible = showMesh.checked;
+    this.patch.nodes.visible = showMesh.checked;
+    this.vp.request();
+  }
+}
+const shapeSolve = new ShapeView(vSolve);
+const shapeLinear = new ShapeView(vLinear);
+
+// ---- elements ----
+const showDetail = $<HTMLInputElement>('#show-detail');
+const showMesh = $<HTMLInputElement>('#show-mesh');
+const stepsSel = $<HTMLSelectElement>('#steps');
+const solveBtn = $<HTMLButtonElement>('#solve');
+const cancelBtn = $<HTMLButtonElement>('#cancel');
+const statusEl = $('#status');
+const ladderEl = $('#ladder');
+const metricsEl = $('#metrics');
+const plot = $<HTMLCanvasElement>('#step-plot');
+const scrub = $<HTMLInputElement>('#scrub');
+const frameLabel = $('#frame-label');
+const playBtn = $<HTMLButtonElement>('#play');
+
+function setStatus(text: string, state: 'loading' | 'solving' | 'ready' | 'error' | 'idle'): void {
+  statusEl.textContent = text;
+  statusEl.dataset.state = state;
+}
+
+function setLoading(text: string | null): void {
+  $('#loading').hidden = text === null;
+  if (text !== null) $('#loading-text').textContent = text;
+  document.body.dataset.state = text === null ? 'ready' : 'loading';
+}
+
+function banner(text: string | null, kind: 'error' | 'info' = 'error'): void {
+  const b = $('#banner');
+  if (bannerTimer) clearTimeout(bannerTimer);
+  b.hidden = text === null;
+  if (text === null) return;
+  b.textContent = text;
+  b.dataset.kind = kind;
+  bannerTimer = setTimeout(() => (b.hidden = true), kind === 'error' ? 12_000 : 5000);
+}
+
+function fail(what: string, e: unknown): void {
+  const o = (typeof e === 'object' && e !== null ? e : {}) as Record<string, unknown>;
+  const code = typeof o.code === 'string' ? o.code : e instanceof Problem3Error ? 'bad-file' : 'error';
+  const message = `${what}: ${S.errorText(e)}`;
+  debug.error = { code, message };
+  setStatus(message, 'error');
+  banner(message);
+  setLoading(null);
+}
+
+// ---- drawing ----
+function quadsOf(p: Problem3): Uint32Array {
+  return Uint32Array.from(p.quads.flat());
+}
+const quadCache = new WeakMap<Problem3, Uint32Array>();
+function quadArray(p: Problem3): Uint32Array {
+  let q = quadCache.get(p);
+  if (!q) quadCache.set(p, (q = quadsOf(p)));
+  return q;
+}
+
+/** The fine surface of a path's frame f, rebuilt by the core (null without detail). */
+function fineAt(s: Solved, r: PathResult, f: number): { tris: Uint32Array; pos: Float64Array } | null {
+  if (!s.detail || !r.directors) return null;
+  const n = r.nNodes * 3;
+  const { segment, t } = S.segmentOf(f, s.steps, r.nFrames);
+  const t0 = performance.now();
+  try {
+    const pos = s.detail.surfaceAt(r.frames.subarray(f * n, (f + 1) * n), r.directors.subarray(f * n, (f + 1) * n), segment, t);
+    debug.timings.surfaceAtMs = performance.now() - t0;
+    return { tris: detailTris!, pos };
+  } catch (e) {
+    fail('Rebuilding the surface', e);
+    s.detail = null;
+    return null;
+  }
+}
+let detailTris: Uint32Array | null = null;
+
+function drawFrame(f: number): void {
+  debug.frame = f;
+  scrub.value = String(f);
+  frameLabel.textContent = `${f} / ${Math.max(0, pb.nFrames - 1)}`;
+  if (keyShown !== null && loaded?.problem) {
+    const p = loaded.problem;
+    const s = loaded.surfaces[keyShown];
+    shapeSolve.show(quadArray(p), nNodes(p), keyFlat(p, keyShown), 0, s ? { tris: s.triangles, pos: s.positions } : null);
+  } else if (solved) {
+    const s = solved;
+    const q = quadArray(s.problem);
+    shapeSolve.show(q, s.result.nNodes, s.result.frames, f * s.result.nNodes * 3, fineAt(s, s.result, f));
+    if (mode === 'compare' && s.linear) {
+      const fl = Math.min(f, s.linear.nFrames - 1);
+      shapeLinear.show(q, s.linear.nNodes, s.linear.frames, fl * s.linear.nNodes * 3, fineAt(s, s.linear, fl));
+    }
+  } else if (loaded?.problem) {
+    const p = loaded.problem;
+    const s0 = loaded.surfaces[0];
+    shapeSolve.show(quadArray(p), nNodes(p), keyFlat(p, 0), 0, s0 ? { tris: s0.triangles, pos: s0.positions } : null);
+  }
+  if (solved) drawStepPlot(plot, plotSeries(), f - 1);
+}
+
+function plotSeries(): { label: string; values: ArrayLike<number>; colour: string }[] {
+  if (!solved) return [];
+  const out = [{ label: 'physics', values: solved.result.stepEnergy, colour: '#1f5fbf' }];
+  if (solved.linear) out.push({ label: 'linear', values: solved.linear.stepEnergy, colour: '#c2410c' });
+  return out;
+}
+
+/** Frame the camera on every key (nodes and fine surfaces). */
+function fitCamera(): void {
+  if (!loaded) return;
+  const box = new THREE.Box3();
+  loaded.problem?.keys.forEach((k) => boxOf(k.flat(), box));
+  loaded.surfaces.forEach((s) => s && boxOf(s.positions, box));
+  if (box.isEmpty()) return;
+  vSolve.fit(box, up);
+  vLinear.copyCamera(vSolve);
+}
+
+/** The up axis: the normal of a flat key (the disk), else +y. */
+function upAxis(l: Loaded): THREE.Vector3 {
+  const boxes: THREE.Box3[] = [];
+  l.problem?.keys.forEach((k) => boxes.push(boxOf(k.flat())));
+  l.surfaces.forEach((s) => s && boxes.push(boxOf(s.positions)));
+  for (const b of boxes) {
+    const s = b.getSize(new THREE.Vector3()).toArray();
+    const max = Math.max(...s);
+    const i = s.indexOf(Math.min(...s));
+    if (max > 0 && s[i]! < 0.1 * max) return new THREE.Vector3(i === 0 ? 1 : 0, i === 1 ? 1 : 0, i === 2 ? 1 : 0);
+  }
+  return new THREE.Vector3(0, 1, 0);
+}
+
+// ---- metrics ----
+function metrics(): void {
+  const rows: [string, string][] = [];
+  if (solved) {
+    const r = solved.result;
+    rows.push(['U, physics', fmt(r.energy, 4)]);
+    if (solved.linear) rows.push(['U, linear blend', fmt(solved.linear.energy, 4)]);
+    if (solved.linear && r.energy > 0) rows.push(['linear / physics', `${fmt(solved.linear.energy / r.energy, 3)}×`]);
+    rows.push(['frames', String(r.nFrames)]);
+    rows.push(['quads · nodes', `${r.nQuads} · ${r.nNodes}`]);
+    rows.push(['inverted elements', String(debug.invertedCount ?? 0)]);
+    if (debug.timings.solveWorkerMs !== undefined) rows.push(['solve time', `${(debug.timings.solveWorkerMs / 1000).toFixed(2)} s`]);
+    if (detailTris) rows.push(['fine triangles', String(detailTris.length / 3)]);
+    if (debug.timings.detailMs !== undefined) rows.push(['elevation maps', `${debug.timings.detailMs.toFixed(0)} ms`]);
+  } else if (loaded?.problem) {
+    rows.push(['quads · nodes', `${loaded.problem.quads.length} · ${nNodes(loaded.problem)}`]);
+    rows.push(['keys', String(loaded.problem.keys.length)]);
+  }
+  metricsEl.replaceChildren(
+    ...rows.flatMap(([k, v]) => {
+      const dt = document.createElement('dt');
+      dt.textContent = k;
+      const dd = document.createElement('dd');
+      dd.textContent = v;
+      dd.dataset.metric = k;
+      return [dt, dd];
+    }),
+  );
+  $('#u-solve').textContent = solved ? `U = ${fmt(solved.result.energy, 4)}` : '';
+  $('#u-linear').textContent = solved?.linear ? `U = ${fmt(solved.linear.energy, 4)}` : solved ? 'not available' : '';
+  reportTable($<HTMLTableElement>('#report'), solved?.result.report ?? null);
+  $('#notes').replaceChildren(
+    ...(solved?.result.report.notes ?? []).map((n) => {
+      const li = document.createElement('li');
+      li.textContent = n;
+      return li;
+    }),
+  );
+}
+
+function detailNote(text: string): void {
+  $('#detail-note').textContent = text;
+}
+
+// ---- loading ----
+async function fetchOk(url: string): Promise<Response> {
+  const r = await fetch(url);
+  if (!r.ok) throw new Error(`${url}: HTTP ${r.status}`);
+  return r;
+}
+
+async function loadDemo(d: Demo3): Promise<void> {
+  const gen = ++loadGen;
+  const t0 = performance.now();
+  markDemo(d.id);
+  setLoading(`Loading ${d.label}…`);
+  setStatus('Loading…', 'loading');
+  try {
+    const [text, ...bufs] = await Promise.all([
+      fetchOk(d.problemUrl).then((r) => r.text()),
+      ...(S.hasSurfaceApi() ? d.surfaces.map((s) => fetchOk(s.url).then((r) => r.arrayBuffer())) : []),
+    ]);
+    if (gen !== loadGen) return;
+    let problem: Problem3;
+    try {
+      problem = parseProblem3(text);
+    } catch (e) {
+      throw new Problem3Error(`${d.id}.json: ${e instanceof Error ? e.message : String(e)}`);
+    }
+    const surfaces = bufs.map((b, i) => parseNamed(new Uint8Array(b), d.surfaces[i]!.name, d.surfaces[i]!.format));
+    debug.timings.loadMs = performance.now() - t0;
+    await setLoaded({ id: d.id, label: d.label, problem, surfaces, names: d.surfaces.map((s) => s.name) });
+  } catch (e) {
+    if (gen === loadGen) fail(`Could not load ${d.label}`, e);
+  }
+}
+
+function parseNamed(bytes: Uint8Array, name: string, format: S.SurfaceFormat): S.Mesh3 {
+  try {
+    return S.parseSurface(bytes, format);
+  } catch (e) {
+    throw Object.assign(new Error(`${name}: ${S.errorText(e)}`), { code: 'bad-surface' });
+  }
+}
+
+async function openFiles(files: File[]): Promise<void> {
+  const gen = ++loadGen;
+  markDemo(null);
+  try {
+    const json = files.filter((f) => /\.json$/i.test(f.name));
+    const surf = files.filter((f) => S.formatOf(f.name)).sort((a, b) => a.name.localeCompare(b.name, undefined, { numeric: true }));
+    const other = files.filter((f) => !json.includes(f) && !surf.includes(f));
+    if (other.length) throw new Problem3Error(`${other[0]!.name}: not a problem (.json) or a surface (.obj, .ply, .gltf, .glb)`);
+    if (json.length > 1) throw new Problem3Error('open one problem file (.json) at a time');
+    setLoading('Reading the files…');
+    let problem: Problem3 | null = null;
+    if (json[0]) {
+      try {
+        problem = parseProblem3(await json[0].text());
+      } catch (e) {
+        throw new Problem3Error(`${json[0].name}: ${e instanceof Error ? e.message : String(e)}`);
+      }
+    }
+    if (surf.length && !S.hasSurfaceApi()) throw new Error('this build of the core cannot read surface files yet');
+    const surfaces: S.Mesh3[] = [];
+    for (const f of surf) surfaces.push(parseNamed(new Uint8Array(await f.arrayBuffer()), f.name, S.formatOf(f.name)!));
+    if (gen !== loadGen) return;
+    if (problem && surfaces.length && surfaces.length !== problem.keys.length)
+      throw new Problem3Error(`${surfaces.length} surface files for ${problem.keys.length} keys: give one per key (or none)`);
+    if (!problem && surfaces.length !== 2) throw new Problem3Error('give a 3D problem file, or two surfaces (key A and key B) to pick a mesh on');
+    const label = (json[0] ?? surf[0])!.name;
+    await setLoaded({ id: 'file', label, problem, surfaces, names: surf.map((f) => f.name) });
+    if (!problem) setMode('pick');
+  } catch (e) {
+    if (gen === loadGen) fail('Could not open the files', e);
+  }
+}
+
+async function setLoaded(l: Loaded): Promise<void> {
+  loaded = l;
+  debug.demo = l.id === 'file' ? null : l.id;
+  debug.error = null;
+  banner(null);
+  client.cancel();
+  solved?.detail?.free?.();
+  solved = null;
+  detailTris = null;
+  debug.energy = debug.linearEnergy = debug.invertedCount = null;
+  debug.timings = { ...(debug.timings.loadMs !== undefined ? { loadMs: debug.timings.loadMs } : {}) };
+  shapeSolve.reset();
+  shapeLinear.reset();
+  up = upAxis(l);
+  keyShown = null;
+  pickedFor = null;
+  if (l.problem) {
+    const opts = [...stepsSel.options].map((o) => Number(o.value));
+    if (!opts.includes(l.problem.steps)) stepsSel.add(new Option(String(l.problem.steps), String(l.problem.steps)));
+    stepsSel.value = String(l.problem.steps);
+  }
+  pb.pause();
+  pb.setFrames(1);
+  fitCamera();
+  drawFrame(0);
+  metrics();
+  detailNote(
+    !S.hasSurfaceApi()
+      ? 'This build of the core has no surface API yet: the coarse shell patches are shown shaded.'
+      : l.surfaces.length
+        ? `Fine surfaces: ${l.names.join(', ')}.`
+        : 'No fine surfaces given: the coarse shell patches are shown shaded.',
+  );
+  if (mode === 'pick') preparePick();
+  if (l.problem) await solve();
+  else {
+    setLoading(null);
+    setStatus('Pick a mesh on the two surfaces, then solve it.', 'idle');
+  }
+}
+
+// ---- solving ----
+function ladder(n: number, active: number): void {
+  ladderEl.replaceChildren(
+    ...Array.from({ length: n }, (_, i) => {
+      const s = document.createElement('span');
+      s.textContent = String(i + 1);
+      if (i < active) s.className = 'done';
+      else if (i === active) s.className = 'active';
+      return s;
+    }),
+  );
+}
+
+function onProgress(p: ProgressInfo): void {
+  ladder(p.nLevels, p.level);
+  const text = `Solving: level ${p.level + 1}/${p.nLevels}, ${p.frames} frames, iteration ${p.iteration}, U = ${fmt(p.energy, 4)}`;
+  setStatus(text, 'solving');
+  setLoading(text);
+}
+
+async function solve(): Promise<void> {
+  const l = loaded;
+  if (!l?.problem) return;
+  const problem = l.problem;
+  const gen = ++solveGen;
+  const steps = Number(stepsSel.value) || problem.steps;
+  const flat = flatten3(problem, steps);
+  solveBtn.disabled = true;
+  cancelBtn.disabled = false;
+  ladder(0, 0);
+  setStatus('Solving…', 'solving');
+  setLoading(`Solving ${l.label} in the worker…`);
+  const t0 = performance.now();
+  const linear = client.baselineFlat(flat, 'linear').then(
+    (r) => r,
+    () => null,
+  );
+  try {
+    const r = await client.solveFlat(flat, onProgress);
+    if (gen !== solveGen) return;
+    debug.timings.solveRoundTripMs = performance.now() - t0;
+    debug.timings.solveWorkerMs = r.workerMs;
+    if (r.dim !== 3)
+      throw Object.assign(new Error('this build of the core solved the problem as 2D (its result has no dim 3): rebuild the wasm with the 3D shell solver'), {
+        code: 'no-3d',
+      });
+    const lin = await linear;
+    if (gen !== solveGen) return;
+    if (lin) debug.timings.linearWorkerMs = lin.workerMs;
+    let inv = 0;
+    for (let i = 0; i < r.inverted.length; i++) inv += r.inverted[i]!;
+    solved?.detail?.free?.();
+    solved = { problem, result: r, linear: lin && lin.dim === 3 ? lin : null, detail: null, steps };
+    debug.energy = r.energy;
+    debug.linearEnergy = solved.linear?.energy ?? null;
+    debug.invertedCount = inv;
+    debug.nQuads = r.nQuads;
+    debug.nNodes = r.nNodes;
+    ladder(r.report.levels.length, r.report.levels.length);
+    if (l.surfaces.length && S.hasSurfaceApi()) {
+      setLoading('Building the elevation maps…');
+      await new Promise((res) => requestAnimationFrame(() => setTimeout(res)));
+      if (gen !== solveGen) return;
+      buildDetail(solved, l);
+    }
+    debug.detail = !!solved.detail;
+    setLoading(null);
+    const converged = r.report.converged ? '' : ' (not converged: the best path found)';
+    setStatus(`Solved in ${(r.workerMs / 1000).toFixed(2)} s: U = ${fmt(r.energy, 4)}${converged}`, r.report.converged ? 'ready' : 'error');
+    if (inv) banner(`${inv} element-frames are inverted (det J ≤ 0).`, 'info');
+    pb.setFrames(r.nFrames);
+    scrub.max = String(r.nFrames - 1);
+    metrics();
+    debug.nFrames = r.nFrames;
+    debug.solves++;
+    drawFrame(pb.frame);
+    if (mode !== 'pick') pb.play();
+  } catch (e) {
+    if (gen !== solveGen) return;
+    if (isSolverError(e, 'cancelled')) {
+      setStatus('Cancelled.', 'idle');
+      setLoading(null);
+    } else if (isSolverError(e, 'superseded')) return;
+    else fail('The solve failed', e);
+  } finally {
+    if (gen === solveGen) {
+      solveBtn.disabled = false;
+      cancelBtn.disabled = true;
+    }
+  }
+}
+
+function buildDetail(s: Solved, l: Loaded): void {
+  const r = s.result;
+  if (!r.directors) {
+    detailNote('The core’s result has no directors: the coarse shell patches are shown shaded.');
+    return;
+  }
+  const nk = s.problem.keys.length;
+  if (l.surfaces.length !== nk || l.surfaces.some((x) => !x)) return;
+  const n = r.nNodes * 3;
+  const kp = new Float64Array(nk * n);
+  const kd = new Float64Array(nk * n);
+  for (let k = 0; k < nk; k++) {
+    const f = Math.min(r.nFrames - 1, k * s.steps);
+    kp.set(r.frames.subarray(f * n, (f + 1) * n), k * n);
+    kd.set(r.directors.subarray(f * n, (f + 1) * n), k * n);
+  }
+  const t0 = performance.now();
+  try {
+    s.detail = S.buildDetail(quadArray(s.problem), kp, kd, nk, l.surfaces as S.Mesh3[], DETAIL_RESOLUTION);
+    detailTris = s.detail.triangles();
+    debug.timings.detailMs = performance.now() - t0;
+    const missed = Array.from({ length: nk }, (_, k) => s.detail!.keyMissed(k));
+    detailNote(
+      `Fine surfaces: ${l.names.join(', ')}; elevation maps at resolution ${s.detail.resolution}` +
+        (missed.some((m) => m > 0) ? `; samples that missed the surface per key: ${missed.join(', ')}.` : '.'),
+    );
+  } catch (e) {
+    s.detail = null;
+    detailTris = null;
+    fail('Building the elevation maps', e);
+  }
+}
+/** Samples per patch side of the rebuilt surface. */
+const DETAIL_RESOLUTION = 16;
+
+// ---- modes ----
+function setMode(m: Mode): void {
+  mode = m;
+  document.body.dataset.mode = m;
+  document.querySelectorAll<HTMLButtonElement>('[data-mode]').forEach((b) => b.setAttribute('aria-pressed', String(b.dataset.mode === m)));
+  $('#views').hidden = m === 'pick';
+  $('#view-linear').hidden = m !== 'compare';
+  $('#pick').hidden = m !== 'pick';
+  if (m === 'pick') {
+    pb.pause();
+    preparePick();
+  } else {
+    vLinear.copyCamera(vSolve);
+    drawFrame(pb.frame);
+  }
+}
+
+function preparePick(): void {
+  if (!loaded || pickedFor === loaded) return;
+  pickedFor = loaded;
+  const s = loaded.surfaces;
+  picker.setKeys([s[0] ?? null, s[1] ?? null], loaded.problem, up);
+  $('#pick-name-a').textContent = loaded.names[0] ?? '(coarse patches of key 0)';
+  $('#pick-name-b').textContent = loaded.names[1] ?? '(coarse patches of key 1)';
+  pickHint(picker.hint());
+}
+
+function pickHint(text: string, bad = false): void {
+  const h = $('#pick-hint');
+  h.textContent = text;
+  h.dataset.bad = String(bad);
+  $<HTMLButtonElement>('#pick-solve').disabled = picker.quads.length === 0;
+  $('#pick').dataset.quads = String(picker.quads.length);
+}
+picker.onChange = pickHint;
+
+$('#pick-undo').addEventListener('click', () => picker.undo());
+$('#pick-clear').addEventListener('click', () => {
+  picker.clear();
+  pickHint(picker.hint());
+});
+$('#pick-solve').addEventListener('click', () => {
+  const p = picker.problem(Number(stepsSel.value) || 32);
+  if (!p || !loaded) return;
+  const base = loaded;
+  const surfaces = base.surfaces.slice(0, 2);
+  setMode('view');
+  void setLoaded({ id: 'picked', label: 'your mesh', problem: p, surfaces, names: base.names.slice(0, 2) }).then(() => {
+    // Keep the picked points in pick mode for more editing.
+    pickedFor = loaded;
+  });
+});
+
+// ---- controls ----
+function markDemo(id: string | null): void {
+  document.querySelectorAll<HTMLButtonElement>('[data-demo]').forEach((b) => b.setAttribute('aria-pressed', String(b.dataset.demo === id)));
+}
+
+const demoNav = $('#demos');
+for (const d of DEMOS) {
+  const b = document.createElement('button');
+  b.type = 'button';
+  b.dataset.demo = d.id;
+  b.textContent = d.label;
+  b.title = d.title;
+  b.setAttribute('aria-pressed', 'false');
+  b.addEventListener('click', () => void loadDemo(d));
+  demoNav.appendChild(b);
+}
+
+document.querySelectorAll<HTMLButtonElement>('[data-mode]').forEach((b) => b.addEventListener('click', () => setMode(b.dataset.mode as Mode)));
+showDetail.addEventListener('change', () => drawFrame(pb.frame));
+showMesh.addEventListener('change', () => drawFrame(pb.frame));
+solveBtn.addEventListener('click', () => void solve());
+stepsSel.addEventListener('change', () => void solve());
+cancelBtn.addEventListener('click', () => {
+  if (client.cancel()) {
+    solveGen++;
+    setStatus('Cancelled.', 'idle');
+    setLoading(null);
+    solveBtn.disabled = false;
+    cancelBtn.disabled = true;
+  }
+});
+const fileInput = $<HTMLInputElement>('#open-file');
+$('#open').addEventListener('click', () => fileInput.click());
+fileInput.addEventListener('change', () => {
+  const files = [...(fileInput.files ?? [])];
+  fileInput.value = '';
+  if (files.length) void openFiles(files);
+});
+
+pb.onFrame = (f) => drawFrame(f);
+pb.onState = () => {
+  playBtn.textContent = pb.playing ? '❚❚' : '▶';
+  document.body.dataset.playing = String(pb.playing);
+};
+playBtn.addEventListener('click', () => pb.toggle());
+$('#prev').addEventListener('click', () => pb.step(-1));
+$('#next').addEventListener('click', () => pb.step(1));
+scrub.addEventListener('input', () => {
+  pb.pause();
+  pb.seek(Number(scrub.value));
+});
+$<HTMLSelectElement>('#speed').addEventListener('change', (ev) => (pb.speed = Number((ev.target as HTMLSelectElement).value)));
+$<HTMLSelectElement>('#loop').addEventListener('change', (ev) => (pb.mode = (ev.target as HTMLSelectElement).value as LoopMode));
+bindKeys(pb, () => mode !== 'pick');
+window.addEventListener('resize', () => solved && drawStepPlot(plot, plotSeries(), pb.frame - 1));
+
+// ---- start ----
+async function start(): Promise<void> {
+  setLoading('Loading the core…');
+  try {
+    await S.loadCore();
+  } catch (e) {
+    fail('The wasm core did not load', e);
+    return;
+  }
+  debug.surfaceApi = S.hasSurfaceApi();
+  const want = new URLSearchParams(location.search).get('demo');
+  const d = DEMOS.find((x) => x.id === want) ?? DEMOS[0];
+  if (d) await loadDemo(d);
+  else {
+    setLoading(null);
+    setStatus('No 3D demos in this build: open a problem or two surfaces.', 'idle');
+  }
+}
+void start();

@@ -1,0 +1,125 @@
+// The core's fine-surface API (src/wasm_surface.rs) on the page's own wasm instance:
+// parsing OBJ/PLY/glTF surfaces, building the elevation maps over the shell patches and
+// rebuilding the detailed surface of a frame. The math is the core's; this file only
+// loads the module, checks what the build offers and converts arrays.
+import init, * as core from '../pkg/morph_core.js';
+import wasmUrl from '../pkg/morph_core_bg.wasm?url';
+
+export type SurfaceFormat = 'obj' | 'ply' | 'gltf' | 'glb';
+
+export interface TriSurface {
+  positions(): Float64Array;
+  triangles(): Uint32Array;
+  free?(): void;
+}
+
+export interface SurfaceDetail {
+  triangles(): Uint32Array;
+  surfaceAt(positions: Float64Array, directors: Float64Array, segment: number, t: number): Float64Array;
+  keyMissed(k: number): number;
+  readonly resolution: number;
+  free?(): void;
+}
+
+interface SurfaceApi {
+  parseSurface(bytes: Uint8Array, format: string): TriSurface;
+  buildSurfaceDetail(
+    quads: Uint32Array,
+    keyPositions: Float64Array,
+    keyDirectors: Float64Array,
+    nKeys: number,
+    surfacePositions: Float64Array,
+    surfaceVertexCounts: Uint32Array,
+    surfaceTriangles: Uint32Array,
+    surfaceTriangleCounts: Uint32Array,
+    resolution: number,
+  ): SurfaceDetail;
+}
+
+/** A fine surface as plain arrays (positions x, y, z per vertex; three indices per triangle). */
+export interface Mesh3 {
+  positions: Float64Array;
+  triangles: Uint32Array;
+}
+
+let ready: Promise<unknown> | null = null;
+
+/** Load the page's wasm instance (once). */
+export function loadCore(): Promise<unknown> {
+  ready ??= init({ module_or_path: wasmUrl });
+  return ready;
+}
+
+function api(): Partial<SurfaceApi> {
+  return core as unknown as Partial<SurfaceApi>;
+}
+
+/** True when this build of the core has the surface API (parse + detail). */
+export function hasSurfaceApi(): boolean {
+  const a = api();
+  return typeof a.parseSurface === 'function' && typeof a.buildSurfaceDetail === 'function';
+}
+
+export function formatOf(name: string): SurfaceFormat | null {
+  const m = /\.(obj|ply|gltf|glb)$/i.exec(name);
+  return m ? (m[1]!.toLowerCase() as SurfaceFormat) : null;
+}
+
+/** An error of the core (code, message) or of this page. */
+export function errorText(e: unknown): string {
+  const o = (typeof e === 'object' && e !== null ? e : {}) as Record<string, unknown>;
+  const msg = e instanceof Error ? e.message : String(e);
+  return typeof o.code === 'string' && o.code !== 'internal' ? `${msg} (${o.code})` : msg;
+}
+
+/** Parse a surface file with the core; throws the core's error. */
+export function parseSurface(bytes: Uint8Array, format: SurfaceFormat): Mesh3 {
+  const a = api();
+  if (typeof a.parseSurface !== 'function') throw new Error('this build of the core cannot read surface files yet (no parseSurface)');
+  const s = a.parseSurface(bytes, format);
+  try {
+    return { positions: s.positions(), triangles: s.triangles() };
+  } finally {
+    s.free?.();
+  }
+}
+
+/**
+ * The elevation maps of every key's fine surface over the shell patches. `keyPositions`
+ * and `keyDirectors` are nKeys × nNodes × 3.
+ */
+export function buildDetail(
+  quads: Uint32Array,
+  keyPositions: Float64Array,
+  keyDirectors: Float64Array,
+  nKeys: number,
+  surfaces: Mesh3[],
+  resolution: number,
+): SurfaceDetail {
+  const a = api();
+  if (typeof a.buildSurfaceDetail !== 'function') throw new Error('this build of the core has no buildSurfaceDetail');
+  let nv = 0;
+  let nt = 0;
+  for (const s of surfaces) ((nv += s.positions.length), (nt += s.triangles.length));
+  const pos = new Float64Array(nv);
+  const tri = new Uint32Array(nt);
+  const vc = new Uint32Array(surfaces.length);
+  const tc = new Uint32Array(surfaces.length);
+  let o = 0;
+  let p = 0;
+  surfaces.forEach((s, i) => {
+    pos.set(s.positions, o);
+    tri.set(s.triangles, p);
+    o += s.positions.length;
+    p += s.triangles.length;
+    vc[i] = s.positions.length / 3;
+    tc[i] = s.triangles.length / 3;
+  });
+  return a.buildSurfaceDetail(quads, keyPositions, keyDirectors, nKeys, pos, vc, tri, tc, resolution);
+}
+
+/** Segment and t of frame f with `steps` per key segment (last frame: last segment, t = 1). */
+export function segmentOf(f: number, steps: number, nFrames: number): { segment: number; t: number } {
+  if (f >= nFrames - 1) return { segment: Math.max(0, Math.round((nFrames - 1) / steps) - 1), t: 1 };
+  return { segment: Math.floor(f / steps), t: (f % steps) / steps };
+}
