@@ -59,6 +59,17 @@ pub enum MorphError {
     KeyCountMismatch { what: String, expected: usize, found: usize },
     /// An array of the wrong length (`what`) at an API boundary.
     LengthMismatch { what: String, expected: usize, found: usize },
+    /// A triangle surface file (`format`: obj, ply, gltf, glb) that does not parse: at
+    /// `line` (text formats, 1-based) or byte offset `byte` (binary data), where known.
+    MalformedSurface { format: String, line: Option<usize>, byte: Option<usize>, message: String },
+    /// A valid surface file using a feature this reader does not support.
+    UnsupportedSurface { format: String, message: String },
+    /// A surface with no triangle (of key `key`, where known).
+    EmptySurface { key: Option<usize> },
+    /// The shell patches of key `key` do not cover its fine surface sensibly: too many
+    /// elevation rays miss, or fine vertices lie beyond every patch's reach (see
+    /// [`crate::surface`]).
+    SurfaceNotCovered { key: usize, reason: String },
 }
 
 impl MorphError {
@@ -91,6 +102,10 @@ impl MorphError {
             OutlineNotCovered { .. } => "outline-not-covered",
             KeyCountMismatch { .. } => "key-count-mismatch",
             LengthMismatch { .. } => "length-mismatch",
+            MalformedSurface { .. } => "malformed-surface",
+            UnsupportedSurface { .. } => "unsupported-surface",
+            EmptySurface { .. } => "empty-surface",
+            SurfaceNotCovered { .. } => "surface-not-covered",
         }
     }
 
@@ -129,8 +144,9 @@ impl MorphError {
             | ClockwiseQuad { key, .. }
             | DegenerateQuad { key, .. }
             | SelfIntersectingQuad { key, .. }
-            | OutlineNotCovered { key, .. } => Some(*key),
-            EmptyOutline { key } | DegenerateOutline { key, .. } => *key,
+            | OutlineNotCovered { key, .. }
+            | SurfaceNotCovered { key, .. } => Some(*key),
+            EmptyOutline { key } | DegenerateOutline { key, .. } | EmptySurface { key } => *key,
             _ => None,
         }
     }
@@ -183,6 +199,17 @@ impl fmt::Display for MorphError {
             }
             KeyCountMismatch { what, expected, found } => write!(f, "{found} {what}, expected {expected}"),
             LengthMismatch { what, expected, found } => write!(f, "{what} has length {found}, expected {expected}"),
+            MalformedSurface { format, line, byte, message } => match (line, byte) {
+                (Some(l), _) => write!(f, "malformed {format} surface at line {l}: {message}"),
+                (None, Some(b)) => write!(f, "malformed {format} surface at byte {b}: {message}"),
+                (None, None) => write!(f, "malformed {format} surface: {message}"),
+            },
+            UnsupportedSurface { format, message } => write!(f, "unsupported {format} surface: {message}"),
+            EmptySurface { key: Some(k) } => write!(f, "the surface of key {k} has no triangle"),
+            EmptySurface { key: None } => write!(f, "the surface has no triangle"),
+            SurfaceNotCovered { key, reason } => {
+                write!(f, "the shell patches of key {key} do not cover its surface: {reason}")
+            }
         }
     }
 }
