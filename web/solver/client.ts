@@ -8,7 +8,7 @@
 //   pending is restarted; the requests in flight reject with `worker-crashed`/`worker-hung`.
 // - Replies to ids that are no longer pending are dropped.
 import type { Problem, SolveOptions } from './problem';
-import type { ErrorWhere, FlatProblemArrays, PathResult, ProgressInfo, Request, Response, SolveRequest } from './protocol';
+import type { ErrorWhere, ProblemText, PathResult, ProgressInfo, Request, Response, SolveRequest } from './protocol';
 
 export interface VersionInfo {
   version: string;
@@ -116,15 +116,15 @@ export class SolverClient {
   }
 
   /**
-   * Solve a problem given as the wasm API's arrays (the 3D page's problems); supersedes
-   * and cancels like `solve`.
+   * Solve a problem file's text (the 3D page's problems); supersedes and cancels like
+   * `solve`.
    */
-  async solveFlat(flat: FlatProblemArrays, onProgress?: (p: ProgressInfo) => void): Promise<PathResult> {
+  async solveText(problem: ProblemText, onProgress?: (p: ProgressInfo) => void): Promise<PathResult> {
     if (this.solveId !== null) this.abortSolve('superseded', 'a newer solve replaced this one');
     const id = this.nextId++;
     this.solveId = id;
     try {
-      const r = await this.request({ type: 'solveFlat', id, flat }, onProgress);
+      const r = await this.request({ type: 'solveText', id, problem }, onProgress);
       if (r.type !== 'result') throw new Error(`unexpected reply ${r.type}`);
       return toResult(r);
     } finally {
@@ -132,9 +132,9 @@ export class SolverClient {
     }
   }
 
-  /** `baseline` for a problem given as the wasm API's arrays. */
-  async baselineFlat(flat: FlatProblemArrays, which: 'linear' | 'arap'): Promise<PathResult> {
-    const r = await this.request({ type: 'baselineFlat', id: this.nextId++, flat, which });
+  /** `baseline` for a problem file's text. */
+  async baselineText(problem: ProblemText, which: 'linear' | 'arap'): Promise<PathResult> {
+    const r = await this.request({ type: 'baselineText', id: this.nextId++, problem, which });
     if (r.type !== 'result') throw new Error(`unexpected reply ${r.type}`);
     return toResult(r);
   }

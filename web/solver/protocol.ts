@@ -21,21 +21,19 @@ export interface SolveRequest {
 }
 
 /**
- * A problem already in the wasm API's arrays (`solve(quads, keys, nKeys, optionsJson)`):
- * the 3D page flattens its own problems (`web/view3d/problem3.ts`, `"dim": 3` in the options).
+ * A problem file's text (2D or 3D, `"dim": 3`) and solver options (`{"steps", "method",
+ * "init"}`), for the core's `solveProblem`/`baselineProblem` (the 3D page's problems).
  */
-export interface FlatProblemArrays {
-  quads: Uint32Array;
-  keys: Float64Array;
-  nKeys: number;
+export interface ProblemText {
+  text: string;
   optionsJson: string;
 }
 
 /** Page → worker. */
 export type Request =
   | { type: 'version'; id: number }
-  | { type: 'solveFlat'; id: number; flat: FlatProblemArrays }
-  | { type: 'baselineFlat'; id: number; flat: FlatProblemArrays; which: 'linear' | 'arap' }
+  | { type: 'solveText'; id: number; problem: ProblemText }
+  | { type: 'baselineText'; id: number; problem: ProblemText; which: 'linear' | 'arap' }
   | { type: 'validate'; id: number; problem: Problem; options: SolveOptions }
   | SolveRequest
   | { type: 'baseline'; id: number; problem: Problem; options: SolveOptions; which: 'linear' | 'arap' }

@@ -29,6 +29,18 @@ function errorReply(id: number | null, e: unknown, where?: string): Response {
   return msg;
 }
 
+/** The problem-text entry points of a 3D-capable core (checked at run time). */
+interface TextApi {
+  solveProblem?: (text: string, options: string, progress: (...a: number[]) => boolean) => core.MorphResult;
+  baselineProblem?: (text: string, options: string, which: string) => core.MorphResult;
+}
+
+function textApi<K extends keyof TextApi>(k: K): NonNullable<TextApi[K]> {
+  const f = (core as unknown as TextApi)[k];
+  if (typeof f !== 'function') throw new Error(`this build of the core has no ${k} (3D problems need a newer wasm build)`);
+  return f as NonNullable<TextApi[K]>;
+}
+
 /** Getters a 3D-capable core adds to `MorphResult` (read only when present). */
 interface MorphResult3 {
   dim?: number;
@@ -137,8 +149,8 @@ function handle(req: Request): void {
       sendResult(req.id, collect(r, 'solve', performance.now() - t0));
       return;
     }
-    case 'solveFlat': {
-      const f = req.flat;
+    case 'solveText': {
+      const solveProblem = textApi('solveProblem');
       let last = -Infinity;
       let lastLevel = -1;
       const progress = (level: number, nLevels: number, steps: number, frames: number, iteration: number, energy: number): boolean => {
@@ -151,14 +163,14 @@ function handle(req: Request): void {
         return true;
       };
       const t0 = performance.now();
-      const r = core.solve(f.quads, f.keys, f.nKeys, f.optionsJson, progress);
+      const r = solveProblem(req.problem.text, req.problem.optionsJson, progress);
       sendResult(req.id, collect(r, 'solve', performance.now() - t0));
       return;
     }
-    case 'baselineFlat': {
-      const f = req.flat;
+    case 'baselineText': {
+      const baselineProblem = textApi('baselineProblem');
       const t0 = performance.now();
-      const r = core.baseline(f.quads, f.keys, f.nKeys, f.optionsJson, req.which);
+      const r = baselineProblem(req.problem.text, req.problem.optionsJson, req.which);
       sendResult(req.id, collect(r, req.which, performance.now() - t0));
       return;
     }

@@ -12,7 +12,7 @@ import type { PathResult, ProgressInfo } from '../solver/protocol';
 import { drawStepPlot, fmt, reportTable } from '../ui/plots';
 import { FineMesh, PatchMesh, boxOf } from './meshes';
 import { Picker, type Side } from './picker';
-import { Problem3Error, flatten3, keyFlat, nNodes, parseProblem3, type Problem3, type Vec3 } from './problem3';
+import { Problem3Error, keyFlat, nNodes, parseProblem3, toProblemText, type Problem3, type Vec3 } from './problem3';
 import * as S from './surface';
 import { Viewport } from './viewport';
 
@@ -508,19 +508,19 @@ async function solve(): Promise<void> {
   const problem = l.problem;
   const gen = ++solveGen;
   const steps = Number(stepsSel.value) || problem.steps;
-  const flat = flatten3(problem, steps);
+  const text = toProblemText(problem, steps);
   solveBtn.disabled = true;
   cancelBtn.disabled = false;
   ladder(0, 0);
   setStatus('Solving…', 'solving');
   setLoading(`Solving ${l.label} in the worker…`);
   const t0 = performance.now();
-  const linear = client.baselineFlat(flat, 'linear').then(
+  const linear = client.baselineText(text, 'linear').then(
     (r) => r,
     () => null,
   );
   try {
-    const r = await client.solveFlat(flat, onProgress);
+    const r = await client.solveText(text, onProgress);
     if (gen !== solveGen) return;
     debug.timings.solveRoundTripMs = performance.now() - t0;
     debug.timings.solveWorkerMs = r.workerMs;
@@ -601,9 +601,13 @@ function buildDetail(s: Solved, l: Loaded): void {
         (missed.some((m) => m > 0) ? `; samples that missed the surface per key: ${missed.join(', ')}.` : '.'),
     );
   } catch (e) {
+    // The path is good; only the fine surfaces do not fit this mesh (e.g. a picked mesh
+    // that covers part of them): say why and show the coarse patches.
     s.detail = null;
     detailTris = null;
-    fail('Building the elevation maps', e);
+    const msg = `The fine surfaces could not be mapped onto this mesh: ${S.errorText(e)}. Showing the coarse shell patches.`;
+    detailNote(msg);
+    banner(msg, 'info');
   }
 }
 /** Samples per patch side of the rebuilt surface. */

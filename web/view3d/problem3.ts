@@ -94,32 +94,12 @@ export function nNodes(p: Problem3): number {
   return p.keys[0]?.length ?? 0;
 }
 
-/** The arrays and the options JSON of the wasm API (`solve(quads, keys, nKeys, optionsJson, progress)`). */
-export interface Flat3 {
-  quads: Uint32Array;
-  keys: Float64Array;
-  nKeys: number;
-  optionsJson: string;
-}
-
-export function flatten3(p: Problem3, steps?: number): Flat3 {
-  const quads = new Uint32Array(p.quads.length * 4);
-  p.quads.forEach((q, i) => quads.set(q, 4 * i));
-  const keys = new Float64Array(p.keys.length * nNodes(p) * 3);
-  let j = 0;
-  for (const key of p.keys) for (const v of key) for (const c of v) keys[j++] = c;
-  const opts: Record<string, unknown> = {
-    dim: 3,
-    young: p.material.young,
-    poisson: p.material.poisson,
-    steps: steps ?? p.steps,
-    method: 'newton',
-    init: 'linear',
-    pins: p.pins,
+/** The problem as the core's `solveProblem(text, options)` takes it; `steps` overrides the file's. */
+export function toProblemText(p: Problem3, steps?: number): { text: string; optionsJson: string } {
+  return {
+    text: JSON.stringify(problem3ToJson(p)),
+    optionsJson: JSON.stringify({ steps: steps ?? p.steps, method: 'newton', init: 'linear' }),
   };
-  if (p.thickness !== undefined) opts.thickness = p.thickness;
-  if (p.directors) opts.directors = p.directors.flat(2);
-  return { quads, keys, nKeys: p.keys.length, optionsJson: JSON.stringify(opts) };
 }
 
 /** Key k's node positions, flat (nNodes × 3). */

@@ -1,0 +1,240 @@
+// The 3D page (web/view3d.html): the disk → vase and heads demos solved in the worker,
+// playback, the silhouette of the last frame against the keys', compare, picking a quad on
+// the two keys' surfaces and solving it, and clear errors for bad files.
+import { expect, test, type Page } from '@playwright/test';
+import { ARTIFACTS, expectNoProblems, recordTiming, watchProblems } from './helpers';
+
+async function solved3(page: Page, n = 1, timeout = 60_000): Promise<void> {
+  await page.waitForFunction((n) => (window.__view3d?.solves ?? 0) >= n, n, { timeout });
+}
+
+async function frames(page: Page, k = 2): Promise<void> {
+  await page.evaluate((k) => new Promise<void>((r) => {
+    const step = (i: number) => (i <= 0 ? r() : requestAnimationFrame(() => step(i - 1)));
+    step(k);
+  }), k);
+}
+
+/** Coverage mask of the main 3D canvas (alpha > 0 on a transparent clear), every 3rd pixel. */
+async function mask(page: Page, sel = '#host-solve canvas'): Promise<{ w: number; h: number; on: number[] }> {
+  await frames(page);
+  return page.evaluate((sel) => {
+    const c = document.querySelector<HTMLCanvasElement>(sel)!;
+    const g = document.createElement('canvas');
+    g.width = c.width;
+    g.height = c.height;
+    const ctx = g.getContext('2d')!;
+    ctx.drawImage(c, 0, 0);
+    const d = ctx.getImageData(0, 0, c.width, c.height).data;
+    const on: number[] = [];
+    const S = 3;
+    const w = Math.floor(c.width / S);
+    const h = Math.floor(c.height / S);
+    for (let y = 0; y < h; y++) for (let x = 0; x < w; x++) if (d[4 * (y * S * c.width + x * S) + 3]! > 128) on.push(y * w + x);
+    return { w, h, on };
+  }, sel);
+}
+
+function iou(a: { on: number[] }, b: { on: number[] }): number {
+  const A = new Set(a.on);
+  let inter = 0;
+  for (const i of b.on) if (A.has(i)) inter++;
+  const uni = A.size + b.on.length - inter;
+  return uni ? inter / uni : 0;
+}
+
+function bbox(m: { w: number; on: number[] }): { w: number; h: number } {
+  let x0 = Infinity, x1 = -Infinity, y0 = Infinity, y1 = -Infinity;
+  for (const i of m.on) {
+    const x = i % m.w;
+    const y = Math.floor(i / m.w);
+    x0 = Math.min(x0, x); x1 = Math.max(x1, x); y0 = Math.min(y0, y); y1 = Math.max(y1, y);
+  }
+  return { w: x1 - x0 + 1, h: y1 - y0 + 1 };
+}
+
+test('disk → vase: solved in the worker, U shown, plays; the last frame looks like the vase, not the disk', async ({ page }) => {
+  test.setTimeout(90_000);
+  const problems = watchProblems(page);
+  const worker = page.waitForEvent('worker');
+  const t0 = Date.now();
+  await page.goto('/view3d.html?demo=vase');
+  await worker;
+  await expect(page.locator('[data-demo=vase]')).toHaveAttribute('aria-pressed', 'true');
+  await solved3(page);
+  const d = await page.evaluate(() => ({ ...window.__view3d }));
+  recordTiming('view3d: vase solve (worker ms)', d.timings.solveWorkerMs);
+  recordTiming('view3d: vase demo, page open → solved (ms)', Date.now() - t0);
+  expect(d.energy).not.toBeNull();
+  expect(Number.isFinite(d.energy!)).toBe(true);
+  expect(d.energy!).toBeGreaterThan(0);
+  expect(d.invertedCount).toBe(0);
+  expect(d.nFrames).toBeGreaterThan(2);
+  // U is on the page, as the page formats it, and it is below the linear blend's.
+  const shown = await page.locator('[data-metric="U, physics"]').textContent();
+  expect(Number(shown)).toBeCloseTo(d.energy!, Math.max(0, 3 - Math.ceil(Math.log10(d.energy!))));
+  expect(d.linearEnergy).not.toBeNull();
+  expect(d.energy!).toBeLessThan(d.linearEnergy!);
+  await expect(page.locator('#status')).toHaveAttribute('data-state', 'ready');
+  // Playing: the frame moves.
+  await expect(page.locator('body')).toHaveAttribute('data-playing', 'true');
+  const f0 = await page.evaluate(() => window.__view3d.frame);
+  await page.waitForFunction((f0) => window.__view3d.frame !== f0, f0);
+  // The last frame, without the mesh lines: its silhouette against each key's, same camera.
+  await page.keyboard.press('End');
+  await expect(page.locator('body')).toHaveAttribute('data-playing', 'false');
+  await expect(page.locator('#frame-label')).toHaveText(`${d.nFrames - 1} / ${d.nFrames - 1}`);
+  await page.screenshot({ path: `${ARTIFACTS}/view3d-vase-last.png` });
+  await page.locator('#show-mesh').uncheck();
+  const last = await mask(page);
+  await page.evaluate(() => window.__view3d.showKey(1));
+  const vase = await mask(page);
+  await page.evaluate(() => window.__view3d.showKey(0));
+  const disk = await mask(page);
+  await page.evaluate(() => window.__view3d.showKey(null));
+  expect(last.on.length).toBeGreaterThan(500);
+  const toVase = iou(last, vase);
+  const toDisk = iou(last, disk);
+  const bl = bbox(last);
+  const bv = bbox(vase);
+  const bd = bbox(disk);
+  recordTiming('view3d: last-frame silhouette IoU (vase, disk)', [toVase, toDisk]);
+  expect(toVase).toBeGreaterThan(0.85);
+  expect(toDisk).toBeLessThan(0.6);
+  expect(toVase - toDisk).toBeGreaterThan(0.3);
+  // Aspect (height / width of the silhouette's box) is the vase's, not the disk's.
+  const asp = (b: { w: number; h: number }) => b.h / b.w;
+  expect(Math.abs(asp(bl) - asp(bv))).toBeLessThan(0.1 * asp(bv));
+  expect(Math.abs(asp(bl) - asp(bd))).toBeGreaterThan(0.3 * asp(bd));
+  // A middle frame is neither key.
+  await page.keyboard.press('Home');
+  await page.locator('#show-mesh').check();
+  for (let i = 0; i < 3; i++) await page.keyboard.press('ArrowRight');
+  await expect(page.locator('#frame-label')).toHaveText(`3 / ${d.nFrames - 1}`);
+  // Compare: physics and linear blend side by side, each with its U.
+  await page.locator('[data-mode=compare]').click();
+  await expect(page.locator('#view-linear')).toBeVisible();
+  await expect(page.locator('#u-solve')).toContainText('U = ');
+  await expect(page.locator('#u-linear')).toContainText('U = ');
+  await page.evaluate((n) => {
+    const s = document.querySelector<HTMLInputElement>('#scrub')!;
+    s.value = String(Math.round(n / 2));
+    s.dispatchEvent(new Event('input'));
+  }, d.nFrames - 1);
+  const lin = await mask(page, '#host-linear canvas');
+  expect(lin.on.length).toBeGreaterThan(500);
+  await page.screenshot({ path: `${ARTIFACTS}/view3d-vase-compare.png` });
+  expectNoProblems(problems);
+});
+
+test('heads: the head pair solves in the worker with a finite U and no inverted element', async ({ page }) => {
+  test.setTimeout(90_000);
+  const problems = watchProblems(page);
+  await page.goto('/view3d.html?demo=heads');
+  await expect(page.locator('[data-demo=heads]')).toHaveAttribute('aria-pressed', 'true');
+  await solved3(page, 1, 80_000);
+  const d = await page.evaluate(() => ({ ...window.__view3d }));
+  recordTiming('view3d: heads solve (worker ms)', d.timings.solveWorkerMs);
+  expect(Number.isFinite(d.energy!)).toBe(true);
+  expect(d.invertedCount).toBe(0);
+  await page.keyboard.press('End');
+  await page.screenshot({ path: `${ARTIFACTS}/view3d-heads-last.png` });
+  expectNoProblems(problems);
+});
+
+test('picking: four point pairs on the two surfaces make a quad; it is drawn and solves', async ({ page }) => {
+  test.setTimeout(60_000);
+  const problems = watchProblems(page);
+  await page.goto('/view3d.html?demo=vase');
+  await solved3(page);
+  await page.locator('[data-mode=pick]').click();
+  await expect(page.locator('#pick')).toBeVisible();
+  const a = (await page.locator('#host-pick-a canvas').boundingBox())!;
+  const b = (await page.locator('#host-pick-b canvas').boundingBox())!;
+  // A square around each view's centre, clicked in the same order on both keys.
+  const corners = [[-0.1, 0.08], [0.1, 0.08], [0.1, -0.06], [-0.1, -0.06]] as const;
+  const at = (r: typeof a, [dx, dy]: readonly [number, number]) => [r.x + r.width * (0.5 + dx), r.y + r.height * (0.5 - dy)] as const;
+  const colourAt = (sel: string, x: number, y: number) =>
+    page.evaluate(
+      ([sel, x, y]) => {
+        const c = document.querySelector<HTMLCanvasElement>(sel)!;
+        const r = c.getBoundingClientRect();
+        const g = document.createElement('canvas');
+        g.width = c.width;
+        g.height = c.height;
+        const ctx = g.getContext('2d')!;
+        ctx.drawImage(c, 0, 0);
+        const px = ctx.getImageData(Math.round(((x - r.left) / r.width) * c.width), Math.round(((y - r.top) / r.height) * c.height), 1, 1).data;
+        return [px[0]!, px[1]!, px[2]!, px[3]!];
+      },
+      [sel, x, y] as const,
+    );
+  const centreA = at(a, [0, 0.01]);
+  const centreB = at(b, [0, 0.01]);
+  await frames(page);
+  const beforeA = await colourAt('#host-pick-a canvas', ...centreA);
+  const beforeB = await colourAt('#host-pick-b canvas', ...centreB);
+  for (const c of corners) {
+    await page.mouse.click(...at(a, c));
+    await page.mouse.click(...at(b, c));
+  }
+  const pick = await page.evaluate(() => window.__view3d.pick());
+  expect(pick.nodes).toBe(4);
+  expect(pick.quads).toHaveLength(1);
+  expect([...pick.quads[0]!].sort()).toEqual([0, 1, 2, 3]);
+  await expect(page.locator('#pick')).toHaveAttribute('data-quads', '1');
+  await expect(page.locator('#pick-solve')).toBeEnabled();
+  // The quad is drawn (translucent blue) over both surfaces at its centre.
+  await frames(page);
+  const afterA = await colourAt('#host-pick-a canvas', ...centreA);
+  const afterB = await colourAt('#host-pick-b canvas', ...centreB);
+  await page.screenshot({ path: `${ARTIFACTS}/view3d-pick.png` });
+  const blue = (p: number[]) => p[2]! - p[0]!;
+  expect(blue(afterA)).toBeGreaterThan(blue(beforeA) + 40);
+  expect(blue(afterB)).toBeGreaterThan(blue(beforeB) + 40);
+  // Solve the one-quad problem.
+  await page.locator('#pick-solve').click();
+  await solved3(page, 2);
+  const d = await page.evaluate(() => ({ ...window.__view3d }));
+  expect(d.nQuads).toBe(1);
+  expect(d.nNodes).toBe(4);
+  expect(Number.isFinite(d.energy!)).toBe(true);
+  expect(d.invertedCount).toBe(0);
+  await expect(page.locator('body')).toHaveAttribute('data-mode', 'view');
+  expectNoProblems(problems);
+});
+
+test('errors: a bad problem file and a bad surface file are named; cancel stops a solve', async ({ page }) => {
+  const problems = watchProblems(page);
+  await page.goto('/view3d.html?demo=vase');
+  await solved3(page);
+  await page.setInputFiles('#open-file', { name: 'broken.json', mimeType: 'application/json', buffer: Buffer.from('{"format": ') });
+  await expect(page.locator('#status')).toHaveAttribute('data-state', 'error');
+  await expect(page.locator('#status')).toContainText('broken.json: not JSON');
+  await expect(page.locator('#banner')).toContainText('broken.json');
+  await page.setInputFiles('#open-file', [
+    { name: 'a.obj', mimeType: 'text/plain', buffer: Buffer.from('v 0 0 0\nv 1 0 0\nf 1 2 7\n') },
+    { name: 'b.obj', mimeType: 'text/plain', buffer: Buffer.from('v 0 0 0\n') },
+  ]);
+  await expect(page.locator('#status')).toHaveAttribute('data-state', 'error');
+  await expect(page.locator('#status')).toContainText('a.obj');
+  const twoD = { format: 'actual-morph/problem', version: 1, quads: [[0, 1, 2, 3]], keys: [[[0, 0], [1, 0], [1, 1], [0, 1]], [[0, 0], [1, 0], [1, 1], [0, 1]]] };
+  await page.setInputFiles('#open-file', { name: 'flat.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify(twoD)) });
+  await expect(page.locator('#status')).toContainText('"dim": 3');
+  // A solve the core rejects: its message and code.
+  const bad = { format: 'actual-morph/problem', version: 1, dim: 3, quads: [[0, 1, 2, 9]], keys: [[[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0]], [[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0]]] };
+  await page.setInputFiles('#open-file', { name: 'bad.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify(bad)) });
+  await expect(page.locator('#status')).toHaveAttribute('data-state', 'error');
+  await expect(page.locator('#status')).toContainText('The solve failed');
+  const err = await page.evaluate(() => window.__view3d.error);
+  expect(err?.code).not.toBe('error');
+  // Cancel.
+  await page.locator('[data-demo=vase]').click();
+  await expect(page.locator('#cancel')).toBeEnabled();
+  await page.locator('#cancel').click();
+  await expect(page.locator('#status')).toHaveText('Cancelled.');
+  await expect(page.locator('#solve')).toBeEnabled();
+  await page.locator('#solve').click();
+  await solved3(page, 2);
+  expectNoProblems(problems);
+});
