@@ -6,8 +6,11 @@
 //! each block is as sparse as the mesh. [`HessianPattern`] lays out its lower triangle over
 //! the free coordinates once per (mesh, frame count, free set); assembly is then a scatter.
 
-use crate::element::{step_energy, step_energy_derivatives, step_energy_gradient};
+use crate::element::{area_of, step_energy_derivatives_of, step_energy_gradient_of, step_energy_of};
 use crate::mesh::Mesh;
+
+/// Largest element coordinate count (the shell's 24) for stack buffers.
+const MAX_EDOFS: usize = 24;
 
 /// Per-step energies Uⁱ, i = 1..n_frames−1 (`None` if a reference frame has an element
 /// with det J ≤ 0 at a Gauss point, where the stiffness is undefined).
@@ -16,30 +19,43 @@ pub fn step_energies(mesh: &Mesh, lam: f64, mu: f64, coords: &[f64], n_frames: u
     v.iter().all(|e| e.is_finite()).then_some(v)
 }
 
+/// Uₑⁱ of quad `q` at step i (frames `xp`, `xc`), `None` where undefined.
+#[inline]
+fn element_step_energy(mesh: &Mesh, lam: f64, mu: f64, xp: &[f64], xc: &[f64], q: usize) -> Option<f64> {
+    let ne = mesh.kind.element_dofs();
+    let (mut ep, mut ec) = ([0.0; MAX_EDOFS], [0.0; MAX_EDOFS]);
+    mesh.gather(xp, q, &mut ep[..ne]);
+    mesh.gather(xc, q, &mut ec[..ne]);
+    step_energy_of(mesh.kind, &ep[..ne], &ec[..ne], lam, mu)
+}
+
 /// Per-step energies with ∞ for a step whose reference frame has an undefined stiffness.
 pub fn step_energies_or_inf(mesh: &Mesh, lam: f64, mu: f64, coords: &[f64], n_frames: usize) -> Vec<f64> {
-    let m = 2 * mesh.n_nodes;
+    let m = mesh.node_dofs() * mesh.n_nodes;
     (1..n_frames)
         .map(|i| {
             let (xp, xc) = (&coords[(i - 1) * m..i * m], &coords[i * m..(i + 1) * m]);
             (0..mesh.quads.len())
-                .map(|q| step_energy(&mesh.element_coords(xp, q), &mesh.element_coords(xc, q), lam, mu))
+                .map(|q| element_step_energy(mesh, lam, mu, xp, xc, q))
                 .sum::<Option<f64>>()
                 .unwrap_or(f64::INFINITY)
         })
         .collect()
 }
 
-/// Element energy density per step: Uₑⁱ / area of e in Xⁱ⁻¹, `n_quads` values per step.
+/// Element energy density per step: Uₑⁱ / size of e in Xⁱ⁻¹ (area, or mid-surface area
+/// for shells), `n_quads` values per step.
 pub fn element_energy_density(mesh: &Mesh, lam: f64, mu: f64, coords: &[f64], n_frames: usize) -> Vec<f64> {
-    let m = 2 * mesh.n_nodes;
+    let m = mesh.node_dofs() * mesh.n_nodes;
+    let ne = mesh.kind.element_dofs();
+    let mut ep = [0.0; MAX_EDOFS];
     let mut out = Vec::with_capacity(n_frames.saturating_sub(1) * mesh.quads.len());
     for i in 1..n_frames {
         let (xp, xc) = (&coords[(i - 1) * m..i * m], &coords[i * m..(i + 1) * m]);
         for q in 0..mesh.quads.len() {
-            let (ep, ec) = (mesh.element_coords(xp, q), mesh.element_coords(xc, q));
-            let a = crate::element::area(&ep);
-            out.push(match step_energy(&ep, &ec, lam, mu) {
+            mesh.gather(xp, q, &mut ep[..ne]);
+            let a = area_of(mesh.kind, &ep[..ne]);
+            out.push(match element_step_energy(mesh, lam, mu, xp, xc, q) {
                 Some(e) if a > 0.0 => e / a,
                 _ => f64::INFINITY,
             });
@@ -56,7 +72,7 @@ pub fn path_energy(mesh: &Mesh, lam: f64, mu: f64, coords: &[f64], n_frames: usi
 /// Marker for a fixed coordinate in a free-index map.
 pub const FIXED: u32 = u32::MAX;
 
-/// Which coordinates of a path are unknowns: `free[(f·n + a)·2 + k]` is the unknown's
+/// Which coordinates of a path are unknowns: `free[(f·n + a)·nd + k]` is the unknown's
 /// index or [`FIXED`]. Every non-key frame must have the same free set (keys are fully
 /// fixed; pins and gauge nodes are fixed in every frame), which makes the Hessian's
 /// column pattern the same in every frame.
@@ -73,14 +89,14 @@ pub struct FreeMap {
 }
 
 impl FreeMap {
-    /// Free map for `n_frames` frames where `is_key[f]` frames are fixed and `fixed_nodes`
-    /// are fixed in every frame.
-    pub fn new(n_nodes: usize, n_frames: usize, is_key: &[bool], fixed_nodes: &[usize]) -> FreeMap {
-        let m = 2 * n_nodes;
+    /// Free map for `n_frames` frames of `n_nodes` nodes with `nd` coordinates each, where
+    /// `is_key[f]` frames are fixed and the coordinates `fixed` (indices within a frame,
+    /// node a's k-th at nd·a + k) are fixed in every frame.
+    pub fn new(n_nodes: usize, nd: usize, n_frames: usize, is_key: &[bool], fixed: &[usize]) -> FreeMap {
+        let m = nd * n_nodes;
         let mut local = vec![0u32; m];
-        for &a in fixed_nodes {
-            local[2 * a] = FIXED;
-            local[2 * a + 1] = FIXED;
+        for &c in fixed {
+            local[c] = FIXED;
         }
         let mut per_frame = 0u32;
         for l in local.iter_mut() {
@@ -136,20 +152,23 @@ pub fn energy_gradient(
     n_frames: usize,
     grad: &mut [f64],
 ) -> Option<f64> {
-    let m = 2 * mesh.n_nodes;
+    let nd = mesh.node_dofs();
+    let ne = mesh.kind.element_dofs();
+    let m = nd * mesh.n_nodes;
     grad.iter_mut().for_each(|g| *g = 0.0);
     let mut total = 0.0;
-    let mut ge = [0.0; 16];
+    let mut ge = [0.0; 2 * MAX_EDOFS];
+    let (mut ep, mut ec) = ([0.0; MAX_EDOFS], [0.0; MAX_EDOFS]);
     for i in 1..n_frames {
         let (xp, xc) = (&coords[(i - 1) * m..i * m], &coords[i * m..(i + 1) * m]);
         for (q, quad) in mesh.quads.iter().enumerate() {
-            let ep = mesh.element_coords(xp, q);
-            let ec = mesh.element_coords(xc, q);
-            total += step_energy_gradient(&ep, &ec, lam, mu, &mut ge)?;
+            mesh.gather(xp, q, &mut ep[..ne]);
+            mesh.gather(xc, q, &mut ec[..ne]);
+            total += step_energy_gradient_of(mesh.kind, &ep[..ne], &ec[..ne], lam, mu, &mut ge[..2 * ne])?;
             for (a, &node) in quad.iter().enumerate() {
-                for k in 0..2 {
-                    grad[(i - 1) * m + 2 * node + k] += ge[2 * a + k];
-                    grad[i * m + 2 * node + k] += ge[8 + 2 * a + k];
+                for k in 0..nd {
+                    grad[(i - 1) * m + nd * node + k] += ge[nd * a + k];
+                    grad[i * m + nd * node + k] += ge[ne + nd * a + k];
                 }
             }
         }
@@ -164,29 +183,34 @@ pub struct HessianPattern {
     pub n: usize,
     pub col_ptr: Vec<u32>,
     pub row_idx: Vec<u32>,
-    /// Per quad, per (local row, local col) in one frame's 8 dofs: (local column, offset
-    /// in that column) for the same-frame block, or `FIXED`.
-    same: Vec<[(u32, u32); 64]>,
+    /// Element coordinates (`kind.element_dofs()`), the side of the per-quad tables.
+    ne: usize,
+    /// Per quad, per (local row, local col) in one frame's ne coordinates (ne² entries
+    /// each, quad after quad): (local column, offset in that column) for the same-frame
+    /// block, or `FIXED`.
+    same: Vec<(u32, u32)>,
     /// Per quad: (local column in frame i−1, offset) for the coupling to frame i.
-    cross: Vec<[(u32, u32); 64]>,
+    cross: Vec<(u32, u32)>,
 }
 
 impl HessianPattern {
     /// Build the pattern for `mesh` over `n_frames` frames with free map `fm`.
     pub fn new(mesh: &Mesh, n_frames: usize, fm: &FreeMap) -> HessianPattern {
         let pf = fm.per_frame;
+        let nd = mesh.node_dofs();
+        let ne = mesh.kind.element_dofs();
         // Local adjacency of free dofs within a frame (sharing a quad), sorted.
         let mut adj: Vec<Vec<u32>> = vec![Vec::new(); pf];
         for quad in &mesh.quads {
             for &a in quad {
-                for k in 0..2 {
-                    let r = fm.local[2 * a + k];
+                for k in 0..nd {
+                    let r = fm.local[nd * a + k];
                     if r == FIXED {
                         continue;
                     }
                     for &b in quad {
-                        for m in 0..2 {
-                            let s = fm.local[2 * b + m];
+                        for m in 0..nd {
+                            let s = fm.local[nd * b + m];
                             if s != FIXED {
                                 adj[r as usize].push(s);
                             }
@@ -226,35 +250,33 @@ impl HessianPattern {
                 col_ptr.push(row_idx.len() as u32);
             }
         }
-        let mut same = Vec::with_capacity(mesh.quads.len());
-        let mut cross = Vec::with_capacity(mesh.quads.len());
-        for quad in &mesh.quads {
-            let mut sm = [(FIXED, FIXED); 64];
-            let mut cr = [(FIXED, FIXED); 64];
-            for i in 0..8 {
-                let r = fm.local[2 * quad[i / 2] + i % 2];
+        let mut same = vec![(FIXED, FIXED); ne * ne * mesh.quads.len()];
+        let mut cross = same.clone();
+        for (q, quad) in mesh.quads.iter().enumerate() {
+            let sm = &mut same[q * ne * ne..(q + 1) * ne * ne];
+            let cr = &mut cross[q * ne * ne..(q + 1) * ne * ne];
+            for i in 0..ne {
+                let r = fm.local[nd * quad[i / nd] + i % nd];
                 if r == FIXED {
                     continue;
                 }
-                for j in 0..8 {
-                    let s = fm.local[2 * quad[j / 2] + j % 2];
+                for j in 0..ne {
+                    let s = fm.local[nd * quad[j / nd] + j % nd];
                     if s == FIXED {
                         continue;
                     }
                     // Same frame: entry (row s, col r) stored when s ≥ r.
                     if s >= r {
                         let off = lower[r as usize].binary_search(&s).unwrap();
-                        sm[i * 8 + j] = (r, off as u32);
+                        sm[i * ne + j] = (r, off as u32);
                     }
                     // Cross: row s in frame i, column r in frame i−1.
                     let off = lower[r as usize].len() + adj[r as usize].binary_search(&s).unwrap();
-                    cr[i * 8 + j] = (r, off as u32);
+                    cr[i * ne + j] = (r, off as u32);
                 }
             }
-            same.push(sm);
-            cross.push(cr);
         }
-        HessianPattern { n: fm.n_free, col_ptr, row_idx, same, cross }
+        HessianPattern { n: fm.n_free, col_ptr, row_idx, ne, same, cross }
     }
 
     /// Energy, gradient over the free coordinates, and Hessian values (lower CSC, laid out
@@ -268,74 +290,72 @@ impl HessianPattern {
         grad: &mut [f64],
         values: &mut [f64],
     ) -> Option<f64> {
-        let m = 2 * mesh.n_nodes;
+        let nd = mesh.node_dofs();
+        let ne = self.ne;
+        let m = nd * mesh.n_nodes;
         let n_frames = coords.len() / m;
         let pf = fm.per_frame;
         grad.iter_mut().for_each(|g| *g = 0.0);
         values.iter_mut().for_each(|v| *v = 0.0);
         let mut total = 0.0;
-        let mut ge = [0.0; 16];
-        let mut he = [0.0; 256];
+        let mut ge = [0.0; 2 * MAX_EDOFS];
+        let mut he = vec![0.0; 4 * ne * ne];
+        let (mut ep, mut ec) = ([0.0; MAX_EDOFS], [0.0; MAX_EDOFS]);
         for i in 1..n_frames {
             let (sp, sc) = (fm.slot[i - 1], fm.slot[i]);
+            let (xp, xc) = (&coords[(i - 1) * m..i * m], &coords[i * m..(i + 1) * m]);
             if sp.is_none() && sc.is_none() {
                 // Both frames fixed: only the energy matters.
-                let (xp, xc) = (&coords[(i - 1) * m..i * m], &coords[i * m..(i + 1) * m]);
                 for q in 0..mesh.quads.len() {
-                    total += step_energy(&mesh.element_coords(xp, q), &mesh.element_coords(xc, q), lam, mu)?;
+                    total += element_step_energy(mesh, lam, mu, xp, xc, q)?;
                 }
                 continue;
             }
-            let (xp, xc) = (&coords[(i - 1) * m..i * m], &coords[i * m..(i + 1) * m]);
             for (q, quad) in mesh.quads.iter().enumerate() {
-                let ep = mesh.element_coords(xp, q);
-                let ec = mesh.element_coords(xc, q);
-                total += step_energy_derivatives(&ep, &ec, lam, mu, &mut ge, &mut he)?;
+                mesh.gather(xp, q, &mut ep[..ne]);
+                mesh.gather(xc, q, &mut ec[..ne]);
+                total +=
+                    step_energy_derivatives_of(mesh.kind, &ep[..ne], &ec[..ne], lam, mu, &mut ge[..2 * ne], &mut he)?;
                 for (a, &node) in quad.iter().enumerate() {
-                    for k in 0..2 {
-                        let ip = fm.free[(i - 1) * m + 2 * node + k];
+                    for k in 0..nd {
+                        let ip = fm.free[(i - 1) * m + nd * node + k];
                         if ip != FIXED {
-                            grad[ip as usize] += ge[2 * a + k];
+                            grad[ip as usize] += ge[nd * a + k];
                         }
-                        let ic = fm.free[i * m + 2 * node + k];
+                        let ic = fm.free[i * m + nd * node + k];
                         if ic != FIXED {
-                            grad[ic as usize] += ge[8 + 2 * a + k];
+                            grad[ic as usize] += ge[ne + nd * a + k];
                         }
                     }
                 }
                 // Same-frame blocks of frames i−1 and i, then the coupling (column in
                 // frame i−1, row in frame i).
+                let (same, cross) =
+                    (&self.same[q * ne * ne..(q + 1) * ne * ne], &self.cross[q * ne * ne..(q + 1) * ne * ne]);
                 if let Some(s) = sp {
-                    self.scatter(&self.same[q], s * pf, &he, 0, 0, values);
+                    self.scatter(same, s * pf, &he, 0, 0, values);
                 }
                 if let Some(s) = sc {
-                    self.scatter(&self.same[q], s * pf, &he, 8, 8, values);
+                    self.scatter(same, s * pf, &he, ne, ne, values);
                 }
                 if let (Some(s), Some(_)) = (sp, sc) {
-                    self.scatter(&self.cross[q], s * pf, &he, 0, 8, values);
+                    self.scatter(cross, s * pf, &he, 0, ne, values);
                 }
             }
         }
         Some(total)
     }
 
-    /// Add the 8×8 block of `he` at (`row0`, `col0`) through a scatter table whose columns
-    /// start at unknown `base`.
+    /// Add the ne×ne block of `he` (2ne × 2ne) at (`row0`, `col0`) through a scatter table
+    /// whose columns start at unknown `base`.
     #[inline]
-    fn scatter(
-        &self,
-        table: &[(u32, u32); 64],
-        base: usize,
-        he: &[f64; 256],
-        row0: usize,
-        col0: usize,
-        values: &mut [f64],
-    ) {
+    fn scatter(&self, table: &[(u32, u32)], base: usize, he: &[f64], row0: usize, col0: usize, values: &mut [f64]) {
+        let ne = self.ne;
         for (ij, &(r, off)) in table.iter().enumerate() {
             if r != FIXED {
-                let (li, lj) = (ij / 8, ij % 8);
+                let (li, lj) = (ij / ne, ij % ne);
                 let at = self.col_ptr[base + r as usize] + off;
-                values[at as usize] += he[(row0 + li) * 16 + col0 + lj];
+                values[at as usize] += he[(row0 + li) * 2 * ne + col0 + lj];
             }
         }
     }

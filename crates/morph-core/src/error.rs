@@ -31,6 +31,10 @@ pub enum MorphError {
     DegenerateQuad { key: usize, quad: usize },
     /// Quad `quad` of key `key` has crossing edges (a bow tie).
     SelfIntersectingQuad { key: usize, quad: usize },
+    /// Shell quad `quad` of key `key` has det J ≤ 0 (or near 0) at a Gauss point: its
+    /// directors point against its normal (x₂ − x₀) × (x₃ − x₁), are (near) zero, or the
+    /// quad is folded.
+    InvertedShell { key: usize, quad: usize },
     /// E ≤ 0 or ν outside (−1, ½).
     BadMaterial(String),
     /// Zero steps per key segment.
@@ -90,6 +94,7 @@ impl MorphError {
             ClockwiseQuad { .. } => "clockwise-quad",
             DegenerateQuad { .. } => "degenerate-quad",
             SelfIntersectingQuad { .. } => "self-intersecting-quad",
+            InvertedShell { .. } => "inverted-shell",
             BadMaterial(_) => "bad-material",
             ZeroSteps => "zero-steps",
             BadPin { .. } => "bad-pin",
@@ -117,7 +122,8 @@ impl MorphError {
             | RepeatedNode { quad, .. }
             | ClockwiseQuad { quad, .. }
             | DegenerateQuad { quad, .. }
-            | SelfIntersectingQuad { quad, .. } => Some(*quad),
+            | SelfIntersectingQuad { quad, .. }
+            | InvertedShell { quad, .. } => Some(*quad),
             _ => None,
         }
     }
@@ -144,6 +150,7 @@ impl MorphError {
             | ClockwiseQuad { key, .. }
             | DegenerateQuad { key, .. }
             | SelfIntersectingQuad { key, .. }
+            | InvertedShell { key, .. }
             | OutlineNotCovered { key, .. }
             | SurfaceNotCovered { key, .. } => Some(*key),
             EmptyOutline { key } | DegenerateOutline { key, .. } | EmptySurface { key } => *key,
@@ -181,6 +188,11 @@ impl fmt::Display for MorphError {
             SelfIntersectingQuad { key, quad } => {
                 write!(f, "quad {quad} of key {key} intersects itself")
             }
+            InvertedShell { key, quad } => write!(
+                f,
+                "shell quad {quad} of key {key} is inverted or flat: its directors must point along its normal \
+                 (x2 - x0) x (x3 - x1) and be non-zero, and it must not be folded"
+            ),
             BadMaterial(m) => write!(f, "bad material: {m}"),
             ZeroSteps => write!(f, "steps must be at least 1"),
             BadPin { node } => write!(f, "pinned node {node} does not exist"),

@@ -30,8 +30,11 @@ pub mod metrics;
 pub mod output;
 pub mod path;
 pub mod problem;
+pub mod shell;
 pub mod solve;
+pub mod surface;
 pub mod wasm;
+pub mod wasm_surface;
 
 pub use error::MorphError;
 pub use material::Material;

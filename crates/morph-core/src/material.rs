@@ -31,6 +31,21 @@ impl Material {
         Ok(Material { young, poisson })
     }
 
+    /// The Lamé pair the element `kind` uses: plane stress for the 2D quad, 3D for the shell.
+    pub fn lame(&self, kind: crate::element::ElementKind) -> (f64, f64) {
+        match kind {
+            crate::element::ElementKind::Plane => self.plane_stress_lame(),
+            crate::element::ElementKind::Shell => self.lame_3d(),
+        }
+    }
+
+    /// 3D Lamé pair (λ, μ) with ε:C:ε = λ(tr ε)² + 2μ ε:ε: λ = Eν/((1+ν)(1−2ν)),
+    /// μ = E/(2(1+ν)).
+    pub fn lame_3d(&self) -> (f64, f64) {
+        let (e, nu) = (self.young, self.poisson);
+        (e * nu / ((1.0 + nu) * (1.0 - 2.0 * nu)), e / (2.0 * (1.0 + nu)))
+    }
+
     /// Plane-stress Lamé pair (λ*, μ) with εᵀDε = λ*(tr ε)² + 2μ ε:ε:
     /// λ* = Eν/(1−ν²), μ = E/(2(1+ν)).
     pub fn plane_stress_lame(&self) -> (f64, f64) {

@@ -1,14 +1,45 @@
 //! Quad meshes: connectivity shared by every key shape (§3.1).
 
+use crate::element::ElementKind;
+
 /// Counter-clockwise quads over `n_nodes` nodes; every configuration of the mesh is a flat
-/// coordinate vector `x` with node `a` at `x[2a], x[2a+1]`.
+/// coordinate vector `x` with node `a` at `x[nd·a .. nd·(a+1)]`, nd = `kind.node_dofs()`
+/// (plane: x, y; shell: x, y, z, then the director dx, dy, dz).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Mesh {
     pub quads: Vec<[usize; 4]>,
     pub n_nodes: usize,
+    /// The element: plane quads (2 coordinates per node) or shells (6 per node).
+    pub kind: ElementKind,
 }
 
 impl Mesh {
+    /// A plane (2D) mesh.
+    pub fn plane(quads: Vec<[usize; 4]>, n_nodes: usize) -> Mesh {
+        Mesh { quads, n_nodes, kind: ElementKind::Plane }
+    }
+
+    /// A shell (3D) mesh.
+    pub fn shell(quads: Vec<[usize; 4]>, n_nodes: usize) -> Mesh {
+        Mesh { quads, n_nodes, kind: ElementKind::Shell }
+    }
+
+    /// Coordinates per node (see [`ElementKind::node_dofs`]).
+    #[inline]
+    pub fn node_dofs(&self) -> usize {
+        self.kind.node_dofs()
+    }
+
+    /// Quad `q`'s coordinates in configuration `x`, node-major, into `out`
+    /// (`kind.element_dofs()` values).
+    #[inline]
+    pub fn gather(&self, x: &[f64], q: usize, out: &mut [f64]) {
+        let nd = self.node_dofs();
+        for (k, &a) in self.quads[q].iter().enumerate() {
+            out[nd * k..nd * (k + 1)].copy_from_slice(&x[nd * a..nd * (a + 1)]);
+        }
+    }
+
     /// The eight coordinates of quad `q` in configuration `x`, node-major.
     #[inline]
     pub fn element_coords(&self, x: &[f64], q: usize) -> [f64; 8] {
@@ -86,10 +117,11 @@ impl Mesh {
         let mut n = self.n_nodes;
         let mut mids: HashMap<(usize, usize), usize> = HashMap::new();
         let mut quads = Vec::with_capacity(4 * self.quads.len());
+        let nd = self.node_dofs();
         let add = |pts: &[usize], out: &mut Vec<Vec<f64>>, n: &mut usize| {
             for (x, c) in out.iter_mut().zip(configs) {
-                for d in 0..2 {
-                    let v = pts.iter().map(|&a| c[2 * a + d]).sum::<f64>() / pts.len() as f64;
+                for d in 0..nd {
+                    let v = pts.iter().map(|&a| c[nd * a + d]).sum::<f64>() / pts.len() as f64;
                     x.push(v);
                 }
             }
@@ -117,6 +149,6 @@ impl Mesh {
             quads.push([c, m[1], q[2], m[2]]);
             quads.push([m[3], c, m[2], q[3]]);
         }
-        (Mesh { quads, n_nodes: n }, out)
+        (Mesh { quads, n_nodes: n, kind: self.kind }, out)
     }
 }

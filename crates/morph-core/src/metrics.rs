@@ -1,6 +1,6 @@
 //! Per-frame metrics of a path, so a viewer can show where it distorts.
 
-use crate::element::{area, min_gauss_det};
+use crate::element::{area_of, min_gauss_det_of};
 use crate::energy::{element_energy_density, step_energies_or_inf};
 use crate::mesh::Mesh;
 use crate::path::Path;
@@ -13,7 +13,8 @@ pub struct Metrics {
     pub n_quads: usize,
     /// Uⁱ for each step i = 1..n_frames−1.
     pub step_energy: Vec<f64>,
-    /// Area of each element in each frame relative to key 0, minus 1 (0 = unchanged).
+    /// Area (a shell's mid-surface area) of each element in each frame relative to key 0,
+    /// minus 1 (0 = unchanged).
     pub area_change: Vec<f64>,
     /// 1 where an element has det J ≤ 0 at a Gauss point in that frame (inverted or
     /// collapsed), else 0.
@@ -28,17 +29,22 @@ pub struct Metrics {
 
 /// Compute [`Metrics`] for `path` on `mesh`.
 pub fn compute(mesh: &Mesh, material: &Material, path: &Path) -> Metrics {
-    let (lam, mu) = material.plane_stress_lame();
+    let (lam, mu) = material.lame(mesh.kind);
     let nq = mesh.quads.len();
-    let source: Vec<f64> = (0..nq).map(|q| area(&mesh.element_coords(path.frame(0), q))).collect();
+    let mut e = vec![0.0; mesh.kind.element_dofs()];
+    let size = |x: &[f64], q: usize, e: &mut [f64]| {
+        mesh.gather(x, q, e);
+        area_of(mesh.kind, e)
+    };
+    let source: Vec<f64> = (0..nq).map(|q| size(path.frame(0), q, &mut e)).collect();
     let mut area_change = Vec::with_capacity(nq * path.n_frames);
     let mut inverted = Vec::with_capacity(nq * path.n_frames);
     for f in 0..path.n_frames {
         let x = path.frame(f);
         for (q, &a0) in source.iter().enumerate() {
-            let e = mesh.element_coords(x, q);
-            area_change.push(area(&e) / a0 - 1.0);
-            inverted.push(u8::from(min_gauss_det(&e).partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater)));
+            area_change.push(size(x, q, &mut e) / a0 - 1.0);
+            let det = min_gauss_det_of(mesh.kind, &e);
+            inverted.push(u8::from(det.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater)));
         }
     }
     let energy_density = element_energy_density(mesh, lam, mu, &path.coords, path.n_frames);

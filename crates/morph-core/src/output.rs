@@ -2,7 +2,8 @@
 //!
 //! ```json
 //! {"format": "actual-morph/path", "version": 1,
-//!  "frames": [[[x, y], …], …],
+//!  "frames": [[[x, y], …], …],          // 3D: "dim": 3, [[[x, y, z], …], …] and
+//!                                          //     "directors": [[[dx, dy, dz], …], …]
 //!  "energy": U, "step_energy": [U¹, …],
 //!  "report": {…}, "metrics": {…}}
 //! ```
@@ -38,17 +39,24 @@ pub fn path_json(solution: &Solution, metrics: Option<&serde_json::Value>) -> St
     struct Out<'a> {
         format: &'static str,
         version: u64,
+        #[serde(skip_serializing_if = "Option::is_none")]
+        dim: Option<usize>,
         frames: FramesSer<'a>,
+        #[serde(skip_serializing_if = "Option::is_none")]
+        directors: Option<FramesSer<'a>>,
         energy: f64,
         step_energy: &'a [f64],
         report: &'a crate::solve::SolveReport,
         #[serde(skip_serializing_if = "Option::is_none")]
         metrics: Option<&'a serde_json::Value>,
     }
+    let shell = solution.path.node_dofs() == 6;
     let out = Out {
         format: PATH_FORMAT,
         version: PATH_VERSION,
-        frames: FramesSer(&solution.path),
+        dim: shell.then_some(3),
+        frames: FramesSer(&solution.path, 0),
+        directors: shell.then_some(FramesSer(&solution.path, 3)),
         energy: solution.energy,
         step_energy: &solution.step_energy,
         report: &solution.report,
@@ -73,8 +81,12 @@ pub fn parse_path_json(text: &str) -> Result<(Path, f64, Vec<f64>), MorphError> 
         format: IgnoredAny,
         #[allow(dead_code)]
         version: IgnoredAny,
+        #[serde(default)]
+        dim: Option<u64>,
         #[serde(deserialize_with = "de_frames")]
         frames: Vec<Nodes>,
+        #[serde(default, deserialize_with = "de_opt_frames")]
+        directors: Option<Vec<Nodes>>,
         energy: f64,
         step_energy: Vec<f64>,
         #[allow(dead_code)]
@@ -85,6 +97,9 @@ pub fn parse_path_json(text: &str) -> Result<(Path, f64, Vec<f64>), MorphError> 
     }
     fn de_frames<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<Nodes>, D::Error> {
         capped_seq(d, MAX_PATH_FRAMES, "frames")
+    }
+    fn de_opt_frames<'de, D: Deserializer<'de>>(d: D) -> Result<Option<Vec<Nodes>>, D::Error> {
+        capped_seq(d, MAX_PATH_FRAMES, "frames").map(Some)
     }
 
     check_header(text, PATH_FORMAT)?;
@@ -109,24 +124,55 @@ pub fn parse_path_json(text: &str) -> Result<(Path, f64, Vec<f64>), MorphError> 
             n_frames - 1
         )));
     }
-    let coords: Vec<f64> = raw.frames.iter().flat_map(|fr| fr.0.iter().flat_map(|p| [p[0], p[1]])).collect();
+    let coords: Vec<f64> = match (raw.dim.unwrap_or(2), &raw.directors) {
+        (2, None) => raw.frames.iter().enumerate().map(|(f, fr)| fr.flat(2, &format!("frame {f}"))).try_fold(
+            Vec::new(),
+            |mut acc, v| {
+                acc.extend(v?);
+                Ok::<_, MorphError>(acc)
+            },
+        )?,
+        (3, Some(dirs)) => {
+            if dirs.len() != n_frames || dirs.iter().any(|d| d.0.len() != n_nodes) {
+                return Err(MorphError::MalformedJson("directors must have the frames' shape".into()));
+            }
+            let mut out = Vec::with_capacity(6 * n_nodes * n_frames);
+            for (f, (fr, d)) in raw.frames.iter().zip(dirs).enumerate() {
+                let (p, d) = (fr.flat(3, &format!("frame {f}"))?, d.flat(3, &format!("the directors of frame {f}"))?);
+                out.extend(p.chunks_exact(3).zip(d.chunks_exact(3)).flat_map(|(a, b)| [a, b].concat()));
+            }
+            out
+        }
+        (d, _) => {
+            return Err(MorphError::MalformedJson(format!(
+                "dim {d} with{} directors: a path is 2D without directors or 3D with them",
+                if raw.directors.is_some() { "" } else { "out" }
+            )))
+        }
+    };
     let (energy, step_energy) = (raw.energy, raw.step_energy);
     Ok((Path { n_nodes, n_frames, coords }, energy, step_energy))
 }
 
-/// Serialise a path's frames as `[[[x, y], …], …]` without copying; never panics on an
+/// Serialise a path's frames as `[[[x, y], …], …]` (3D: `[[[x, y, z], …], …]` of the
+/// positions, or with offset 3 of the directors) without copying; never panics on an
 /// inconsistent `Path` (missing coordinates give shorter frames).
-struct FramesSer<'a>(&'a Path);
+struct FramesSer<'a>(&'a Path, usize);
 
 impl Serialize for FramesSer<'_> {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         let p = self.0;
-        let m = 2 * p.n_nodes;
+        let nd = if p.node_dofs() == 6 { 6 } else { 2 };
+        let m = nd * p.n_nodes;
         let mut seq = s.serialize_seq(Some(p.n_frames))?;
         for f in 0..p.n_frames {
             let start = (f * m).min(p.coords.len());
             let end = (start + m).min(p.coords.len());
-            seq.serialize_element(&NodesSer(&p.coords[start..end]))?;
+            let data = &p.coords[start..end];
+            match nd {
+                6 => seq.serialize_element(&NodesSer { data, stride: 6, off: self.1, n: 3 })?,
+                _ => seq.serialize_element(&NodesSer::plane(data))?,
+            }
         }
         seq.end()
     }

@@ -1,6 +1,7 @@
 //! Paths: all frames of a morph, back to back.
 
-/// Frames of a morph: frame f, node a at `coords[(f·n_nodes + a)·2 ..]`.
+/// Frames of a morph: frame f, node a at `coords[(f·n_nodes + a)·nd ..]` with nd
+/// coordinates per node (2 in the plane, 6 for shells: position and director).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Path {
     pub n_nodes: usize,
@@ -11,14 +12,24 @@ pub struct Path {
 impl Path {
     /// Frame `f` as a flat coordinate slice.
     pub fn frame(&self, f: usize) -> &[f64] {
-        let m = 2 * self.n_nodes;
+        let m = self.frame_len();
         &self.coords[f * m..(f + 1) * m]
     }
 
     /// Frame `f`, mutable.
     pub fn frame_mut(&mut self, f: usize) -> &mut [f64] {
-        let m = 2 * self.n_nodes;
+        let m = self.frame_len();
         &mut self.coords[f * m..(f + 1) * m]
+    }
+
+    /// Coordinates per frame.
+    pub fn frame_len(&self) -> usize {
+        self.coords.len() / self.n_frames.max(1)
+    }
+
+    /// Coordinates per node.
+    pub fn node_dofs(&self) -> usize {
+        self.frame_len() / self.n_nodes.max(1)
     }
 }
 
@@ -35,7 +46,7 @@ pub struct Solution {
 }
 
 use crate::baseline::arap::arap_path;
-use crate::element::area;
+use crate::element::{area_of, ElementKind};
 use crate::energy::{path_energy, step_energies, step_energies_or_inf, FreeMap, HessianPattern};
 use crate::error::MorphError;
 use crate::mesh::Mesh;
@@ -51,8 +62,8 @@ pub fn frame_count(n_keys: usize, steps: usize) -> usize {
 }
 
 /// The linear blend through the keys: frame k·steps + j is
-/// (1 − j/steps)·key k + (j/steps)·key k+1.
-pub fn linear_path(keys: &[Vec<f64>], steps: usize) -> Path {
+/// (1 − j/steps)·key k + (j/steps)·key k+1, with `nd` coordinates per node.
+pub fn linear_path(keys: &[Vec<f64>], steps: usize, nd: usize) -> Path {
     let m = keys[0].len();
     let n_frames = frame_count(keys.len(), steps);
     let mut coords = Vec::with_capacity(m * n_frames);
@@ -65,14 +76,14 @@ pub fn linear_path(keys: &[Vec<f64>], steps: usize) -> Path {
         let t = j as f64 / steps as f64;
         coords.extend(keys[k].iter().zip(&keys[k + 1]).map(|(a, b)| (1.0 - t) * a + t * b));
     }
-    Path { n_nodes: m / 2, n_frames, coords }
+    Path { n_nodes: m / nd, n_frames, coords }
 }
 
 /// Resample a path through `n_keys` keys to `steps` per segment, linearly in time within
 /// each segment. Doubling the steps inserts midpoints (§3.3); key frames are kept exactly.
 pub fn resample(path: &Path, n_keys: usize, steps: usize) -> Path {
     let old_steps = (path.n_frames - 1) / (n_keys - 1);
-    let m = 2 * path.n_nodes;
+    let m = path.frame_len();
     let n_frames = frame_count(n_keys, steps);
     let mut coords = Vec::with_capacity(m * n_frames);
     for f in 0..n_frames {
@@ -114,10 +125,21 @@ pub fn gauge_nodes(mesh: &Mesh, pins: &[usize]) -> Vec<usize> {
     out
 }
 
+/// Coordinates fixed in every frame: all of each pinned node's, and the positions (not a
+/// shell's director) of each [`gauge_nodes`] node; indices within a frame.
+pub fn fixed_coordinates(mesh: &Mesh, pins: &[usize]) -> Vec<usize> {
+    let (nd, dim) = (mesh.node_dofs(), mesh.kind.dim());
+    let mut out: Vec<usize> = pins.iter().flat_map(|&a| nd * a..nd * (a + 1)).collect();
+    out.extend(gauge_nodes(mesh, pins).into_iter().flat_map(|a| nd * a..nd * a + dim));
+    out
+}
+
 /// The translation gauge reported to users: in every frame, the node centroid of each
 /// unpinned connected component follows the linear blend of its key centroids. Translating
-/// a component of one frame changes no Uⁱ, so this changes no energy.
+/// a component of one frame changes no Uⁱ, so this changes no energy. Only positions
+/// move (a shell's directors are not translated).
 pub fn apply_centroid_gauge(mesh: &Mesh, path: &mut Path, keys: &[Vec<f64>], steps: usize, pins: &[usize]) {
+    let (nd, dim) = (mesh.node_dofs(), mesh.kind.dim());
     let (label, count) = mesh.components();
     let mut pinned = vec![false; count];
     for &p in pins {
@@ -128,14 +150,14 @@ pub fn apply_centroid_gauge(mesh: &Mesh, path: &mut Path, keys: &[Vec<f64>], ste
         size[c] += 1;
     }
     let centroids = |x: &[f64]| {
-        let mut c = vec![[0.0f64; 2]; count];
+        let mut c = vec![[0.0f64; 3]; count];
         for a in 0..mesh.n_nodes {
-            c[label[a]][0] += x[2 * a];
-            c[label[a]][1] += x[2 * a + 1];
+            for d in 0..dim {
+                c[label[a]][d] += x[nd * a + d];
+            }
         }
         for (ci, &s) in c.iter_mut().zip(&size) {
-            ci[0] /= s as f64;
-            ci[1] /= s as f64;
+            ci.iter_mut().for_each(|v| *v /= s as f64);
         }
         c
     };
@@ -153,9 +175,9 @@ pub fn apply_centroid_gauge(mesh: &Mesh, path: &mut Path, keys: &[Vec<f64>], ste
             if pinned[c] {
                 continue;
             }
-            for d in 0..2 {
+            for d in 0..dim {
                 let target = (1.0 - t) * key_c[k][c][d] + t * key_c[k + 1][c][d];
-                x[2 * a + d] += target - cur[c][d];
+                x[nd * a + d] += target - cur[c][d];
             }
         }
     }
@@ -229,7 +251,8 @@ fn fixed_frames(keys: &[Vec<f64>], steps: usize) -> Vec<bool> {
 /// A caller's start path with its key frames and pinned nodes reset to the problem's
 /// (non-finite coordinates are replaced by the linear blend's).
 fn given_start(problem: &Problem, start: &Path, steps: usize) -> Path {
-    let linear = linear_path(&problem.keys, steps);
+    let nd = problem.mesh.node_dofs();
+    let linear = linear_path(&problem.keys, steps, nd);
     let mut path = start.clone();
     for (c, l) in path.coords.iter_mut().zip(&linear.coords) {
         if !c.is_finite() {
@@ -242,8 +265,7 @@ fn given_start(problem: &Problem, start: &Path, steps: usize) -> Path {
         }
         for &a in &problem.pins {
             let (x, l) = (path.frame_mut(f), linear.frame(f));
-            x[2 * a] = l[2 * a];
-            x[2 * a + 1] = l[2 * a + 1];
+            x[nd * a..nd * (a + 1)].copy_from_slice(&l[nd * a..nd * (a + 1)]);
         }
     }
     path
@@ -274,11 +296,14 @@ pub fn solve(
     let steps = opts.steps.unwrap_or(problem.steps);
     check_steps(problem.keys.len(), problem.mesh.n_nodes, steps)?;
     let mesh = &problem.mesh;
-    let (lam, mu) = problem.material.plane_stress_lame();
-    let mut fixed = problem.pins.clone();
-    fixed.extend(gauge_nodes(mesh, &problem.pins));
+    let plane = mesh.kind == ElementKind::Plane;
+    let (lam, mu) = problem.material.lame(mesh.kind);
+    let fixed = fixed_coordinates(mesh, &problem.pins);
     let mut notes = Vec::new();
     let mut init = opts.init;
+    if init == Init::Arap && !plane {
+        return Err(MorphError::BadOption("the ARAP start is for 2D meshes; use the linear start".into()));
+    }
     if let Some(start) = &opts.start {
         init = Init::Given;
         if start.n_nodes != mesh.n_nodes || start.n_frames != frame_count(problem.keys.len(), steps) {
@@ -294,7 +319,7 @@ pub fn solve(
     let (levels, path) = match (&opts.start, init) {
         (Some(start), _) => (vec![steps], given_start(problem, start, steps)),
         (None, Init::Arap) => (vec![steps], arap_path(mesh, &problem.keys, steps, &problem.pins)),
-        (None, _) => (ladder(steps), linear_path(&problem.keys, ladder(steps)[0])),
+        (None, _) => (ladder(steps), linear_path(&problem.keys, ladder(steps)[0], mesh.node_dofs())),
     };
     let n_levels = levels.len();
     // With Newton, a ladder level that does not converge means the ladder is stuck
@@ -303,7 +328,7 @@ pub fn solve(
     let mut first_used = 0;
     let (mut path, mut reports, stalled) =
         match run_levels(problem, opts, &levels, path, &fixed, (0, n_levels, stop_early), progress) {
-            Err(MorphError::NoValidStart(why)) if init != Init::Arap => {
+            Err(MorphError::NoValidStart(why)) if init != Init::Arap && plane => {
                 notes.push(format!("{why}; started from ARAP instead"));
                 init = Init::Arap;
                 let start = arap_path(mesh, &problem.keys, steps, &problem.pins);
@@ -311,7 +336,7 @@ pub fn solve(
             }
             r => r?,
         };
-    if init == Init::Linear {
+    if init == Init::Linear && plane {
         // No optimum lies above a known path: if the ladder stalled, or ended above the
         // ARAP path's energy (a worse local minimum, as near-180° turns give), solve again
         // from ARAP at the final step count and keep the lower.
@@ -372,12 +397,18 @@ fn run_levels(
 ) -> Result<(Path, Vec<LevelReport>, bool), MorphError> {
     let mesh = &problem.mesh;
     let n_keys = problem.keys.len();
-    let (lam, mu) = problem.material.plane_stress_lame();
+    let (lam, mu) = problem.material.lame(mesh.kind);
     let mut reports = Vec::new();
     // An absolute floor for the Newton decrement, for paths whose optimum has U ≈ 0: the
     // energy of a strain of 1e-11 over the source's area.
     let mut newton_settings = opts.newton;
-    let area0: f64 = (0..mesh.quads.len()).map(|q| area(&mesh.element_coords(&problem.keys[0], q))).sum();
+    let mut ek = vec![0.0; mesh.kind.element_dofs()];
+    let area0: f64 = (0..mesh.quads.len())
+        .map(|q| {
+            mesh.gather(&problem.keys[0], q, &mut ek);
+            area_of(mesh.kind, &ek)
+        })
+        .sum();
     newton_settings.atol = newton_settings.atol.max(1e-22 * problem.material.young * area0);
     for (li, &s) in levels.iter().enumerate() {
         let tl = now_ms();
@@ -396,7 +427,7 @@ fn run_levels(
             )));
         }
         rest_equal_segments(&mut path, &problem.keys, s);
-        let fm = FreeMap::new(mesh.n_nodes, path.n_frames, &fixed_frames(&problem.keys, s), fixed);
+        let fm = FreeMap::new(mesh.n_nodes, mesh.node_dofs(), path.n_frames, &fixed_frames(&problem.keys, s), fixed);
         let frames = path.n_frames;
         let mut obj = Objective::new(mesh, lam, mu, frames, &fm, std::mem::take(&mut path.coords));
         let mut factorizations = 0;
@@ -446,14 +477,17 @@ pub fn baseline(problem: &Problem, which: Init, steps: Option<usize>) -> Result<
     let steps = steps.unwrap_or(problem.steps);
     check_steps(problem.keys.len(), problem.mesh.n_nodes, steps)?;
     let mut path = match which {
-        Init::Linear => linear_path(&problem.keys, steps),
+        Init::Linear => linear_path(&problem.keys, steps, problem.mesh.node_dofs()),
+        Init::Arap if problem.mesh.kind != ElementKind::Plane => {
+            return Err(MorphError::BadOption("the ARAP baseline is for 2D meshes".into()))
+        }
         Init::Arap => arap_path(&problem.mesh, &problem.keys, steps, &problem.pins),
         Init::Given => return Err(MorphError::BadOption("baselines are 'linear' or 'arap'".into())),
     };
     if which == Init::Arap {
         apply_centroid_gauge(&problem.mesh, &mut path, &problem.keys, steps, &problem.pins);
     }
-    let (lam, mu) = problem.material.plane_stress_lame();
+    let (lam, mu) = problem.material.lame(problem.mesh.kind);
     let mut notes = Vec::new();
     let step_energy = step_energies_or_inf(&problem.mesh, lam, mu, &path.coords, path.n_frames);
     if step_energy.iter().any(|e| !e.is_finite()) {
@@ -494,7 +528,7 @@ pub fn now_ms() -> f64 {
 /// Newton closer to the next optimum (4 instead of 7 iterations on the bar at 64 steps).
 pub fn insert_midpoints(path: &Path, n_keys: usize) -> Path {
     let old = (path.n_frames - 1) / (n_keys - 1);
-    let m = 2 * path.n_nodes;
+    let m = path.frame_len();
     let n_frames = frame_count(n_keys, 2 * old);
     let mut coords = vec![0.0; m * n_frames];
     for f in 0..path.n_frames {

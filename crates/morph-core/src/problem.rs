@@ -61,6 +61,7 @@ use serde::de::{self, Deserializer, IgnoredAny, SeqAccess, Visitor};
 use serde::ser::{SerializeSeq, Serializer};
 use serde::{Deserialize, Serialize};
 
+use crate::element::ElementKind;
 use crate::error::MorphError;
 use crate::material::Material;
 use crate::mesh::Mesh;
@@ -89,6 +90,9 @@ pub const MAX_COORD: f64 = 1e30;
 /// Relative area tolerance: a quad needs area > `AREA_TOL`·d² (d: the key's bounding-box
 /// diagonal) and det J > `AREA_TOL`·d²/4 at its Gauss points.
 pub const AREA_TOL: f64 = 1e-12;
+/// Default shell thickness relative to key 0's bounding-box diagonal, when a 3D problem
+/// gives neither directors nor a thickness.
+pub const DEFAULT_THICKNESS: f64 = 0.02;
 /// Steps per key segment when the file does not say.
 pub const DEFAULT_STEPS: usize = 64;
 
@@ -117,13 +121,94 @@ impl Problem {
         }
         check_header(text, FORMAT)?;
         let raw: RawProblem = serde_json::from_str(text).map_err(json_error)?;
-        let RawProblem { quads, keys, material, steps, pins, .. } = raw;
-        let keys: Vec<Vec<f64>> = keys.into_iter().map(|k| k.0.iter().flat_map(|p| [p[0], p[1]]).collect()).collect();
+        let RawProblem { quads, keys, material, steps, pins, dim, directors, thickness, .. } = raw;
         let material = Material { young: material.young, poisson: material.poisson };
-        Problem::new(quads, keys, material, steps, pins)
+        let flat = |sets: &[Nodes], dim: usize, what: &str| -> Result<Vec<Vec<f64>>, MorphError> {
+            sets.iter().enumerate().map(|(k, n)| n.flat(dim, &format!("{what} {k}"))).collect()
+        };
+        match dim.unwrap_or(2) {
+            2 => {
+                if directors.is_some() || thickness.is_some() {
+                    return Err(MorphError::MalformedJson(
+                        "`directors` and `thickness` belong to 3D problems (\"dim\": 3)".into(),
+                    ));
+                }
+                Problem::new(quads, flat(&keys, 2, "key")?, material, steps, pins)
+            }
+            3 => {
+                let positions = flat(&keys, 3, "key")?;
+                let directors = match directors {
+                    Some(d) => flat(&d, 3, "the directors of key")?,
+                    None => vec![],
+                };
+                Problem::new_shell(quads, positions, directors, thickness, material, steps, pins)
+            }
+            d => Err(MorphError::MalformedJson(format!("dim must be 2 or 3, got {d}"))),
+        }
     }
 
-    /// Build and validate a problem from typed data (the wasm / typed-array path).
+    /// Build and validate a 3D shell problem: per key, positions (x, y, z per node) and
+    /// directors (the same layout), or no directors at all and the default ones: unit
+    /// nodal normals ([`crate::shell::default_directors`]) × `thickness`/2, the thickness
+    /// defaulting to [`DEFAULT_THICKNESS`] × key 0's bounding-box diagonal. Keys are
+    /// stored with six coordinates per node (position, director).
+    pub fn new_shell(
+        quads: Vec<[usize; 4]>,
+        positions: Vec<Vec<f64>>,
+        directors: Vec<Vec<f64>>,
+        thickness: Option<f64>,
+        material: Material,
+        steps: usize,
+        pins: Vec<usize>,
+    ) -> Result<Problem, MorphError> {
+        if positions.len() < 2 {
+            return Err(MorphError::TooFewKeys(positions.len()));
+        }
+        if !directors.is_empty() && thickness.is_some() {
+            return Err(MorphError::MalformedJson("give `directors` or `thickness`, not both".into()));
+        }
+        if !directors.is_empty() && directors.len() != positions.len() {
+            return Err(MorphError::KeyCountMismatch {
+                what: "director sets".into(),
+                expected: positions.len(),
+                found: directors.len(),
+            });
+        }
+        let n_nodes = positions[0].len() / 3;
+        for (k, p) in positions.iter().enumerate() {
+            if p.len() != 3 * n_nodes {
+                return Err(MorphError::NodeCountMismatch { key: k, expected: n_nodes, found: p.len() / 3 });
+            }
+            if let Some(d) = directors.get(k) {
+                if d.len() != 3 * n_nodes {
+                    return Err(MorphError::LengthMismatch {
+                        what: format!("directors of key {k}"),
+                        expected: n_nodes,
+                        found: d.len() / 3,
+                    });
+                }
+            }
+        }
+        let directors = if directors.is_empty() {
+            validate_mesh(&Mesh::shell(quads.clone(), n_nodes))?;
+            let t = match thickness {
+                Some(t) if t.is_finite() && t > 0.0 => t,
+                Some(t) => return Err(MorphError::BadOption(format!("thickness must be > 0, got {t}"))),
+                None => DEFAULT_THICKNESS * bbox_diagonal(&positions[0], 3, 3),
+            };
+            positions.iter().map(|p| crate::shell::default_directors(&quads, p, 0.5 * t)).collect()
+        } else {
+            directors
+        };
+        let keys = positions
+            .iter()
+            .zip(&directors)
+            .map(|(p, d)| p.chunks_exact(3).zip(d.chunks_exact(3)).flat_map(|(a, b)| [a, b].concat()).collect())
+            .collect();
+        Problem::with_kind(ElementKind::Shell, quads, keys, material, steps, pins)
+    }
+
+    /// Build and validate a 2D problem from typed data (the wasm / typed-array path).
     /// `keys` are flat (`x[2a], x[2a+1]`); `pins` are sorted and deduplicated. The checks
     /// are those of [`Problem::from_json`] after the text checks.
     pub fn new(
@@ -131,8 +216,21 @@ impl Problem {
         keys: Vec<Vec<f64>>,
         material: Material,
         steps: usize,
+        pins: Vec<usize>,
+    ) -> Result<Problem, MorphError> {
+        Problem::with_kind(ElementKind::Plane, quads, keys, material, steps, pins)
+    }
+
+    /// [`Problem::new`] for either element: `keys` hold `kind.node_dofs()` values per node.
+    pub fn with_kind(
+        kind: ElementKind,
+        quads: Vec<[usize; 4]>,
+        keys: Vec<Vec<f64>>,
+        material: Material,
+        steps: usize,
         mut pins: Vec<usize>,
     ) -> Result<Problem, MorphError> {
+        let nd = kind.node_dofs();
         // Structure.
         if keys.len() < 2 {
             return Err(MorphError::TooFewKeys(keys.len()));
@@ -147,20 +245,20 @@ impl Problem {
             return Err(too_large(quads.len(), MAX_QUADS, "quads"));
         }
         for (k, key) in keys.iter().enumerate() {
-            if key.len() % 2 == 1 {
+            if key.len() % nd != 0 {
                 return Err(MorphError::MalformedJson(format!(
-                    "key {k} has an odd number of coordinates ({})",
+                    "key {k} has {} coordinates, not a multiple of {nd}",
                     key.len()
                 )));
             }
         }
-        let n_nodes = keys[0].len() / 2;
+        let n_nodes = keys[0].len() / nd;
         if n_nodes > MAX_NODES {
             return Err(too_large(n_nodes, MAX_NODES, "nodes"));
         }
         for (k, key) in keys.iter().enumerate().skip(1) {
-            if key.len() != 2 * n_nodes {
-                return Err(MorphError::NodeCountMismatch { key: k, expected: n_nodes, found: key.len() / 2 });
+            if key.len() != nd * n_nodes {
+                return Err(MorphError::NodeCountMismatch { key: k, expected: n_nodes, found: key.len() / nd });
             }
         }
         let material = Material::new(material.young, material.poisson)?;
@@ -169,7 +267,7 @@ impl Problem {
             return Err(too_large(pins.len(), MAX_PINS, "pins"));
         }
         // Indices.
-        let mesh = Mesh { quads, n_nodes };
+        let mesh = Mesh { quads, n_nodes, kind };
         validate_mesh(&mesh)?;
         if let Some(&node) = pins.iter().find(|&&p| p >= n_nodes) {
             return Err(MorphError::BadPin { node });
@@ -190,17 +288,30 @@ impl Problem {
         struct Out<'a> {
             format: &'static str,
             version: u64,
+            #[serde(skip_serializing_if = "Option::is_none")]
+            dim: Option<usize>,
             quads: &'a [[usize; 4]],
             keys: Vec<NodesSer<'a>>,
+            #[serde(skip_serializing_if = "Option::is_none")]
+            directors: Option<Vec<NodesSer<'a>>>,
             material: RawMaterial,
             steps: usize,
             pins: &'a [usize],
         }
+        let shell = self.mesh.kind == ElementKind::Shell;
+        fn part(k: &[f64], off: usize, shell: bool) -> NodesSer<'_> {
+            match shell {
+                true => NodesSer { data: k, stride: 6, off, n: 3 },
+                false => NodesSer::plane(k),
+            }
+        }
         let out = Out {
             format: FORMAT,
             version: VERSION,
+            dim: shell.then_some(3),
             quads: &self.mesh.quads,
-            keys: self.keys.iter().map(|k| NodesSer(k)).collect(),
+            keys: self.keys.iter().map(|k| part(k, 0, shell)).collect(),
+            directors: shell.then(|| self.keys.iter().map(|k| part(k, 3, shell)).collect()),
             material: RawMaterial { young: self.material.young, poisson: self.material.poisson },
             steps: self.steps,
             pins: &self.pins,
@@ -283,6 +394,9 @@ pub fn validate_mesh(mesh: &Mesh) -> Result<(), MorphError> {
 /// this never panics on an unchecked mesh), `SelfIntersectingQuad`, `ClockwiseQuad`,
 /// `DegenerateQuad` as described in the [module docs](self).
 pub fn validate_config(mesh: &Mesh, x: &[f64], key: usize) -> Result<(), MorphError> {
+    if mesh.kind == ElementKind::Shell {
+        return validate_shell_config(mesh, x, key);
+    }
     let n = mesh.n_nodes;
     if x.len() != 2 * n {
         if x.len() % 2 == 1 {
@@ -321,6 +435,50 @@ pub fn validate_config(mesh: &Mesh, x: &[f64], key: usize) -> Result<(), MorphEr
         }
     }
     Ok(())
+}
+
+/// [`validate_config`] for a shell configuration (x, y, z, dx, dy, dz per node): length,
+/// finite and bounded coordinates, then each quad's brick (top and bottom x ± d) must have
+/// det J > [`AREA_TOL`]·d³ at its 2×2×2 Gauss points (d: the bounding-box diagonal of the
+/// positions), else `InvertedShell`.
+fn validate_shell_config(mesh: &Mesh, x: &[f64], key: usize) -> Result<(), MorphError> {
+    let n = mesh.n_nodes;
+    if x.len() != 6 * n {
+        return Err(MorphError::NodeCountMismatch { key, expected: n, found: x.len() / 6 });
+    }
+    for (a, p) in x.chunks_exact(6).enumerate() {
+        if p.iter().any(|c| !c.is_finite()) {
+            return Err(MorphError::NonFiniteCoordinate { key, node: a });
+        }
+        if p.iter().any(|c| c.abs() > MAX_COORD) {
+            return Err(MorphError::TooLarge(format!("node {a} of key {key} has a coordinate beyond ±{MAX_COORD:e}")));
+        }
+    }
+    let tol = AREA_TOL * bbox_diagonal(x, 6, 3).powi(3);
+    let mut e = [0.0; 24];
+    for (q, quad) in mesh.quads.iter().enumerate() {
+        if let Some(&node) = quad.iter().find(|&&a| a >= n) {
+            return Err(MorphError::IndexOutOfRange { quad: q, node, n_nodes: n });
+        }
+        mesh.gather(x, q, &mut e);
+        let det = crate::shell::element::min_gauss_det(&e);
+        if det.partial_cmp(&tol) != Some(std::cmp::Ordering::Greater) {
+            return Err(MorphError::InvertedShell { key, quad: q });
+        }
+    }
+    Ok(())
+}
+
+/// Diagonal of the bounding box of the first `dim` of every `stride` values of `x`.
+fn bbox_diagonal(x: &[f64], stride: usize, dim: usize) -> f64 {
+    let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
+    for p in x.chunks_exact(stride) {
+        for k in 0..dim {
+            lo[k] = lo[k].min(p[k]);
+            hi[k] = hi[k].max(p[k]);
+        }
+    }
+    (0..dim).map(|k| (hi[k] - lo[k]).powi(2)).filter(|v| v.is_finite()).sum::<f64>().sqrt()
 }
 
 /// The verdict on one quad's corners (see [`classify_quad`]).
@@ -428,6 +586,12 @@ struct RawProblem {
     steps: usize,
     #[serde(default, deserialize_with = "de_pins")]
     pins: Vec<usize>,
+    #[serde(default)]
+    dim: Option<u64>,
+    #[serde(default, deserialize_with = "de_opt_keys")]
+    directors: Option<Vec<Nodes>>,
+    #[serde(default)]
+    thickness: Option<f64>,
 }
 
 #[derive(Serialize)]
@@ -473,12 +637,51 @@ fn de_keys<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<Nodes>, D::Error> {
     capped_seq(d, MAX_KEYS, "key shapes")
 }
 
+fn de_opt_keys<'de, D: Deserializer<'de>>(d: D) -> Result<Option<Vec<Nodes>>, D::Error> {
+    capped_seq(d, MAX_KEYS, "director sets").map(Some)
+}
+
 fn de_pins<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<usize>, D::Error> {
     capped_seq(d, MAX_PINS, "pins")
 }
 
-/// One configuration as `[[x, y], …]`, at most [`MAX_NODES`] nodes.
-pub(crate) struct Nodes(pub(crate) Vec<[f64; 2]>);
+/// One point `[x, y]` or `[x, y, z]` (`n` = 2 or 3 coordinates; z = 0 when 2).
+#[derive(Clone, Copy)]
+pub(crate) struct Pt {
+    pub(crate) v: [f64; 3],
+    pub(crate) n: usize,
+}
+
+impl<'de> Deserialize<'de> for Pt {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl<'de> Visitor<'de> for V {
+            type Value = Pt;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                write!(f, "a point [x, y] or [x, y, z]")
+            }
+            fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Pt, A::Error> {
+                let mut v = [0.0; 3];
+                let mut n = 0;
+                while let Some(c) = seq.next_element::<f64>()? {
+                    if n == 3 {
+                        return Err(de::Error::custom("a point has more than 3 coordinates"));
+                    }
+                    v[n] = c;
+                    n += 1;
+                }
+                if n < 2 {
+                    return Err(de::Error::custom(format_args!("a point needs 2 or 3 coordinates, got {n}")));
+                }
+                Ok(Pt { v, n })
+            }
+        }
+        d.deserialize_seq(V)
+    }
+}
+
+/// One configuration as `[[x, y], …]` or `[[x, y, z], …]`, at most [`MAX_NODES`] nodes.
+pub(crate) struct Nodes(pub(crate) Vec<Pt>);
 
 impl<'de> Deserialize<'de> for Nodes {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
@@ -486,14 +689,45 @@ impl<'de> Deserialize<'de> for Nodes {
     }
 }
 
-/// Serialise a flat configuration as `[[x, y], …]`.
-pub(crate) struct NodesSer<'a>(pub(crate) &'a [f64]);
+impl Nodes {
+    /// The coordinates flat, `dim` per point; `MalformedJson` naming `what` if a point
+    /// has another count.
+    pub(crate) fn flat(&self, dim: usize, what: &str) -> Result<Vec<f64>, MorphError> {
+        let mut out = Vec::with_capacity(dim * self.0.len());
+        for (a, p) in self.0.iter().enumerate() {
+            if p.n != dim {
+                return Err(MorphError::MalformedJson(format!(
+                    "node {a} of {what} has {} coordinates; this is a {dim}D problem (\"dim\": {dim})",
+                    p.n
+                )));
+            }
+            out.extend_from_slice(&p.v[..dim]);
+        }
+        Ok(out)
+    }
+}
+
+/// Serialise nodes as `[[x, y], …]` or `[[x, y, z], …]`: coordinates `off..off + n` of
+/// every `stride` values of a flat configuration.
+pub(crate) struct NodesSer<'a> {
+    pub(crate) data: &'a [f64],
+    pub(crate) stride: usize,
+    pub(crate) off: usize,
+    pub(crate) n: usize,
+}
+
+impl<'a> NodesSer<'a> {
+    /// A 2D configuration (`x, y` per node).
+    pub(crate) fn plane(data: &'a [f64]) -> Self {
+        NodesSer { data, stride: 2, off: 0, n: 2 }
+    }
+}
 
 impl Serialize for NodesSer<'_> {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        let mut seq = s.serialize_seq(Some(self.0.len() / 2))?;
-        for p in self.0.chunks_exact(2) {
-            seq.serialize_element(&[p[0], p[1]])?;
+        let mut seq = s.serialize_seq(Some(self.data.len() / self.stride))?;
+        for p in self.data.chunks_exact(self.stride) {
+            seq.serialize_element(&p[self.off..self.off + self.n])?;
         }
         seq.end()
     }

@@ -4,6 +4,7 @@
 //! Errors are thrown as JS `Error`s carrying `code` (see [`MorphError::code`]) and, where
 //! known, `quad`, `node` and `key`.
 
+use crate::element::ElementKind;
 use crate::error::MorphError;
 use crate::metrics::{self, Metrics};
 use crate::output::path_json;
@@ -21,10 +22,12 @@ pub fn version() -> String {
     env!("CARGO_PKG_VERSION").to_string()
 }
 
-/// Options as JSON: `{"young", "poisson", "steps", "method", "init", "pins"}`, all optional.
+/// Options as JSON: `{"young", "poisson", "steps", "method", "init", "pins", "dim"}`, all
+/// optional. With `"dim": 3` the keys are shells: six values per node (x, y, z, dx, dy, dz).
 #[derive(Deserialize, Default)]
 #[serde(deny_unknown_fields)]
 struct Options {
+    dim: Option<u8>,
     young: Option<f64>,
     poisson: Option<f64>,
     steps: Option<usize>,
@@ -33,7 +36,7 @@ struct Options {
     pins: Option<Vec<usize>>,
 }
 
-fn js_error(e: &MorphError) -> JsValue {
+pub(crate) fn js_error(e: &MorphError) -> JsValue {
     let err = js_sys::Error::new(&e.to_string());
     let set = |k: &str, v: JsValue| {
         let _ = js_sys::Reflect::set(&err, &JsValue::from_str(k), &v);
@@ -77,7 +80,13 @@ fn parse(
     let keys: Vec<Vec<f64>> = flat.chunks(per.max(1)).map(|c| c.to_vec()).collect();
     let d = Material::default();
     let material = Material { young: opts.young.unwrap_or(d.young), poisson: opts.poisson.unwrap_or(d.poisson) };
-    let problem = Problem::new(quads, keys, material, opts.steps.unwrap_or(64), opts.pins.clone().unwrap_or_default())?;
+    let kind = match opts.dim.unwrap_or(2) {
+        2 => ElementKind::Plane,
+        3 => ElementKind::Shell,
+        d => return Err(MorphError::BadOption(format!("dim must be 2 or 3, got {d}"))),
+    };
+    let steps = opts.steps.unwrap_or(64);
+    let problem = Problem::with_kind(kind, quads, keys, material, steps, opts.pins.clone().unwrap_or_default())?;
     Ok((problem, opts))
 }
 
@@ -103,7 +112,8 @@ pub fn solve(
 
 /// [`solve`] from a given start path (a warm start, e.g. the last solve while dragging a
 /// node): `start` holds all frames at the final step count, frame-major like
-/// `MorphResult.frames()`; one Newton level instead of the ladder.
+/// `MorphResult.frames()` (for shells six values per node: position, director); one
+/// Newton level instead of the ladder.
 #[wasm_bindgen(js_name = solveFrom)]
 pub fn solve_from(
     quads: &Uint32Array,
@@ -132,8 +142,74 @@ fn run_solve(
     if let Some(i) = &opts.init {
         so.init = i.parse::<Init>()?;
     }
+    solve_problem(&problem, &opts, start, progress)
+}
+
+/// Solve a problem file's text (`actual-morph/problem`, 2D or 3D; see
+/// [`crate::problem`]) with options as in [`solve`] (`steps`, `method`, `init` override
+/// the file's; material and pins come from the file).
+#[wasm_bindgen(js_name = solveProblem)]
+pub fn solve_problem_text(text: &str, options: &str, progress: Option<Function>) -> Result<MorphResult, JsValue> {
+    let run = || -> Result<MorphResult, MorphError> {
+        let (mut problem, opts) = parse_text(text, options)?;
+        if let Some(s) = opts.steps {
+            problem.steps = s;
+        }
+        solve_problem(&problem, &opts, None, progress)
+    };
+    run().map_err(|e| js_error(&e))
+}
+
+/// A baseline (`which` = `"linear"`, or `"arap"` in 2D) of a problem file's text.
+#[wasm_bindgen(js_name = baselineProblem)]
+pub fn baseline_problem_text(text: &str, options: &str, which: &str) -> Result<MorphResult, JsValue> {
+    let run = || -> Result<MorphResult, MorphError> {
+        let (problem, opts) = parse_text(text, options)?;
+        let sol = baseline_path(&problem, which.parse::<Init>()?, opts.steps)?;
+        Ok(MorphResult::new(&problem, sol))
+    };
+    run().map_err(|e| js_error(&e))
+}
+
+/// Default shell directors: unit nodal normals × `half_thickness` (x, y, z per node in
+/// and out; see [`crate::shell::default_directors`]).
+#[wasm_bindgen(js_name = defaultDirectors)]
+pub fn default_directors(quads: &Uint32Array, positions: &Float64Array, half_thickness: f64) -> Float64Array {
+    let q = quads.to_vec();
+    let p = positions.to_vec();
+    let n = (p.len() / 3) as u32;
+    let quads: Vec<[usize; 4]> = q
+        .chunks_exact(4)
+        .filter(|c| c.iter().all(|&a| a < n))
+        .map(|c| [c[0] as usize, c[1] as usize, c[2] as usize, c[3] as usize])
+        .collect();
+    Float64Array::from(&crate::shell::default_directors(&quads, &p, half_thickness)[..])
+}
+
+fn parse_text(text: &str, options: &str) -> Result<(Problem, Options), MorphError> {
+    let opts: Options = if options.trim().is_empty() {
+        Options::default()
+    } else {
+        serde_json::from_str(options).map_err(|e| MorphError::BadOption(e.to_string()))?
+    };
+    Ok((Problem::from_json(text)?, opts))
+}
+
+fn solve_problem(
+    problem: &Problem,
+    opts: &Options,
+    start: Option<Vec<f64>>,
+    progress: Option<Function>,
+) -> Result<MorphResult, MorphError> {
+    let mut so = SolveOptions::default();
+    if let Some(m) = &opts.method {
+        so.method = m.parse::<Method>()?;
+    }
+    if let Some(i) = &opts.init {
+        so.init = i.parse::<Init>()?;
+    }
     if let Some(coords) = start {
-        let m = 2 * problem.mesh.n_nodes;
+        let m = problem.mesh.node_dofs() * problem.mesh.n_nodes;
         if coords.is_empty() || coords.len() % m != 0 {
             return Err(MorphError::BadOption(format!("start has {} values, not a multiple of {m}", coords.len())));
         }
@@ -156,8 +232,8 @@ fn run_solve(
             }
         }
     };
-    let sol = solve_path(&problem, &so, &mut cb)?;
-    Ok(MorphResult::new(&problem, sol))
+    let sol = solve_path(problem, &so, &mut cb)?;
+    Ok(MorphResult::new(problem, sol))
 }
 
 /// A baseline path, `which` = `"linear"` or `"arap"`, with the same outputs as [`solve`].
@@ -189,6 +265,11 @@ impl MorphResult {
         let metrics = metrics::compute(&problem.mesh, &problem.material, &solution.path);
         MorphResult { solution, metrics }
     }
+
+    /// Three of every six coordinates from `off` (0 positions, 3 directors).
+    fn shell_part(&self, off: usize) -> Vec<f64> {
+        self.solution.path.coords.chunks_exact(6).flat_map(|c| [c[off], c[off + 1], c[off + 2]]).collect()
+    }
 }
 
 #[wasm_bindgen]
@@ -210,9 +291,29 @@ impl MorphResult {
     pub fn energy(&self) -> f64 {
         self.solution.energy
     }
-    /// All frames, frame-major: `nFrames × nNodes × 2`.
+    /// 2 for a plane path, 3 for a shell path.
+    #[wasm_bindgen(getter)]
+    pub fn dim(&self) -> u32 {
+        if self.solution.path.node_dofs() == 6 {
+            3
+        } else {
+            2
+        }
+    }
+    /// All frames' positions, frame-major: `nFrames × nNodes × dim`.
     pub fn frames(&self) -> Float64Array {
-        Float64Array::from(&self.solution.path.coords[..])
+        let p = &self.solution.path;
+        match self.dim() {
+            3 => Float64Array::from(&self.shell_part(0)[..]),
+            _ => Float64Array::from(&p.coords[..]),
+        }
+    }
+    /// A shell path's directors, `nFrames × nNodes × 3` (empty in 2D).
+    pub fn directors(&self) -> Float64Array {
+        match self.dim() {
+            3 => Float64Array::from(&self.shell_part(3)[..]),
+            _ => Float64Array::new_with_length(0),
+        }
     }
     /// Uⁱ per step (`nFrames − 1`).
     #[wasm_bindgen(js_name = stepEnergy)]
@@ -411,7 +512,7 @@ pub fn build_detail(
             ring += r as usize;
             at += m;
         }
-        let mesh = crate::Mesh { quads, n_nodes };
+        let mesh = crate::Mesh::plane(quads, n_nodes);
         Ok(Detail { model: DetailModel::new(&mesh, &keys, &outlines, &opts)? })
     };
     run().map_err(|e| js_error(&e))

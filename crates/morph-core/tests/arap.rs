@@ -40,7 +40,7 @@ fn load(name: &str) -> (Mesh, Vec<Vec<f64>>) {
         })
         .collect();
     let n_nodes = keys[0].len() / 2;
-    (Mesh { quads, n_nodes }, keys)
+    (Mesh::plane(quads, n_nodes), keys)
 }
 
 fn centroid(x: &[f64]) -> [f64; 2] {
@@ -295,7 +295,7 @@ fn pinned_nodes_move_on_their_linear_blend() {
 fn components_get_their_own_gauge() {
     // Two separate unit squares: the first rotates by 90° with one corner pinned, the
     // second (no pin) rotates by 180° and translates.
-    let mesh = Mesh { quads: vec![[0, 1, 2, 3], [4, 5, 6, 7]], n_nodes: 8 };
+    let mesh = Mesh::plane(vec![[0, 1, 2, 3], [4, 5, 6, 7]], 8);
     let sq = [0.0, 0.0, 1.0, 0.0, 1.0, 1.0, 0.0, 1.0];
     let mut k0 = sq.to_vec();
     k0.extend(sq.iter().enumerate().map(|(i, v)| v + if i % 2 == 0 { 5.0 } else { 0.0 }));
@@ -338,6 +338,7 @@ fn result_does_not_depend_on_quad_numbering() {
             })
             .collect(),
         n_nodes: mesh.n_nodes,
+        kind: mesh.kind,
     };
     let a = arap_path(&mesh, &keys, 8, &[]);
     let b = arap_path(&rolled, &keys, 8, &[]);
@@ -362,7 +363,7 @@ fn degenerate_requests_do_not_panic() {
     let mut keys2: Vec<Vec<f64>> = keys.clone();
     keys2[0].extend([10.0, 10.0]);
     keys2[1].extend([12.0, 14.0]);
-    let mesh2 = Mesh { quads: mesh.quads.clone(), n_nodes: mesh.n_nodes + 1 };
+    let mesh2 = Mesh::plane(mesh.quads.clone(), mesh.n_nodes + 1);
     let p = arap_path(&mesh2, &keys2, 2, &[]);
     let a = mesh.n_nodes;
     assert_eq!(&p.frame(1)[2 * a..], &[11.0, 12.0]);

@@ -230,7 +230,7 @@ fn frames_blend_the_elevations_of_their_key_segment() {
     let b = Boundary::new(&p.mesh, &p.keys[0]);
     let outlines: Vec<Outline> = p.keys.iter().map(|x| bumpy_outline(&p.mesh, &b, x, 100)).collect();
     let m = DetailModel::for_problem(&p, &outlines, &opts(12)).unwrap();
-    let path = linear_path(&p.keys, 4);
+    let path = linear_path(&p.keys, 4, 2);
     assert_eq!(path.n_frames, 9);
     assert_eq!(frame_blend(3, 9, 0).unwrap(), (0, 0.0));
     assert_eq!(frame_blend(3, 9, 2).unwrap(), (0, 0.5));

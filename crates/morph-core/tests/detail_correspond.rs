@@ -187,7 +187,7 @@ fn anchors_follow_the_mesh_and_the_blended_elevation_to_other_frames() {
     let outlines: Vec<Outline> = p.keys.iter().map(|x| bumpy_outline(&p.mesh, &b, x, 100)).collect();
     let n = 16;
     let m = DetailModel::for_problem(&p, &outlines, &DetailOptions { resolution: n, ..Default::default() }).unwrap();
-    let path = morph_core::path::linear_path(&p.keys, 8);
+    let path = morph_core::path::linear_path(&p.keys, 8, 2);
     for f in [0, 3, 8, 13, 16] {
         let x = path.frame(f);
         let values = m.frame_elevations(path.n_frames, f).unwrap();

@@ -3,7 +3,7 @@
 #![cfg(not(target_arch = "wasm32"))]
 
 use morph_core::energy::{energy_gradient, path_energy, FreeMap, HessianPattern};
-use morph_core::path::{gauge_nodes, linear_path};
+use morph_core::path::{fixed_coordinates, gauge_nodes, linear_path};
 use morph_core::{Material, Mesh};
 use proptest::prelude::*;
 
@@ -21,7 +21,7 @@ fn grid(rows: usize, cols: usize, jitter: &[f64]) -> (Mesh, Vec<f64>) {
     let quads = (0..rows)
         .flat_map(|r| (0..cols).map(move |c| [id(r, c), id(r, c + 1), id(r + 1, c + 1), id(r + 1, c)]))
         .collect();
-    (Mesh { quads, n_nodes: (rows + 1) * (cols + 1) }, x)
+    (Mesh::plane(quads, (rows + 1) * (cols + 1)), x)
 }
 
 /// A 4-frame path on a 2×3 grid: key 0 the grid, key 1 a rotated and sheared copy,
@@ -36,7 +36,7 @@ fn random_path(jitter: &[f64], noise: &[f64], angle: f64) -> (Mesh, Vec<f64>, us
             [c * px - s * py + 0.3, s * px + c * py - 0.1]
         })
         .collect();
-    let mut path = linear_path(&[x0, x1], 3);
+    let mut path = linear_path(&[x0, x1], 3, 2);
     let m = 2 * mesh.n_nodes;
     for (i, v) in path.coords[m..3 * m].iter_mut().enumerate() {
         *v += 0.05 * noise[i % noise.len()];
@@ -56,7 +56,7 @@ proptest! {
         let (mesh, coords, nf) = random_path(&jitter, &noise, angle);
         let (lam, mu) = Material::new(1.0, 0.25).unwrap().plane_stress_lame();
         let mask = [true, false, false, true];
-        let fm = FreeMap::new(mesh.n_nodes, nf, &mask, &gauge_nodes(&mesh, &[]));
+        let fm = FreeMap::new(mesh.n_nodes, 2, nf, &mask, &fixed_coordinates(&mesh, &[]));
         let pat = HessianPattern::new(&mesh, nf, &fm);
         let mut g = vec![0.0; fm.n_free];
         let mut vals = vec![0.0; pat.row_idx.len()];
@@ -139,14 +139,14 @@ proptest! {
     ) {
         let (mesh, x0) = grid(2, 3, &jitter);
         let x1: Vec<f64> = x0.chunks(2).flat_map(|p| [p[0] + d[0], p[1] + d[1]]).collect();
-        let path = linear_path(&[x0.clone(), x1], 5);
+        let path = linear_path(&[x0.clone(), x1], 5, 2);
         let (lam, mu) = Material::default().plane_stress_lame();
         let e = path_energy(&mesh, lam, mu, &path.coords, path.n_frames).unwrap();
         prop_assert!(e.abs() < 1e-20 * (1.0 + d[0] * d[0] + d[1] * d[1]) + 1e-24, "U = {}", e);
         // A deforming path: U is linear in E.
         let (_, y0) = grid(2, 3, &jitter);
         let y1: Vec<f64> = y0.iter().enumerate().map(|(i, v)| if i % 2 == 0 { 1.5 * v } else { *v }).collect();
-        let p2 = linear_path(&[y0, y1], 4);
+        let p2 = linear_path(&[y0, y1], 4, 2);
         let (l1, m1) = Material::new(1.0, 0.3).unwrap().plane_stress_lame();
         let (l2, m2) = Material::new(young, 0.3).unwrap().plane_stress_lame();
         let u1 = path_energy(&mesh, l1, m1, &p2.coords, p2.n_frames).unwrap();

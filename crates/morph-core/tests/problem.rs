@@ -695,7 +695,7 @@ fn validate_config_checks_frames() {
     assert_eq!(validate_config(&p.mesh, &y, 3), Err(MorphError::NonFiniteCoordinate { key: 3, node: 0 }));
     assert!(matches!(validate_config(&p.mesh, &x[..10], 2), Err(MorphError::NodeCountMismatch { key: 2, .. })));
     // An unchecked mesh never makes it panic.
-    let bad = Mesh { quads: vec![[0, 1, 2, 99]], n_nodes: 6 };
+    let bad = Mesh::plane(vec![[0, 1, 2, 99]], 6);
     assert!(matches!(validate_config(&bad, &x, 0), Err(MorphError::IndexOutOfRange { node: 99, .. })));
 }
 

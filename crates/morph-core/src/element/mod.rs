@@ -16,6 +16,105 @@
 pub mod density;
 pub mod kernel;
 
+/// The element a mesh is made of: the plane-stress quad of this module (2D, two
+/// coordinates per node) or the paper's shell of [`crate::shell`] (3D, a mid-surface
+/// position and a director per node). Kernels below dispatch on it over slices.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum ElementKind {
+    #[default]
+    Plane,
+    Shell,
+}
+
+impl ElementKind {
+    /// Coordinates per node: 2, or 6 (position, director).
+    pub const fn node_dofs(self) -> usize {
+        match self {
+            ElementKind::Plane => 2,
+            ElementKind::Shell => crate::shell::element::NODE_DOFS,
+        }
+    }
+    /// Coordinates per element.
+    pub const fn element_dofs(self) -> usize {
+        4 * self.node_dofs()
+    }
+    /// Space dimension: the number of translation coordinates per node (the first ones).
+    pub const fn dim(self) -> usize {
+        match self {
+            ElementKind::Plane => 2,
+            ElementKind::Shell => 3,
+        }
+    }
+}
+
+/// [`step_energy`] for either element (`x_prev`, `x_cur`: `kind.element_dofs()` values).
+#[inline]
+pub fn step_energy_of(kind: ElementKind, x_prev: &[f64], x_cur: &[f64], lam: f64, mu: f64) -> Option<f64> {
+    match kind {
+        ElementKind::Plane => step_energy(x_prev.try_into().ok()?, x_cur.try_into().ok()?, lam, mu),
+        ElementKind::Shell => crate::shell::element::step_energy(x_prev, x_cur, lam, mu),
+    }
+}
+
+/// [`step_energy_gradient`] for either element; `grad` holds 2·`kind.element_dofs()`.
+#[inline]
+pub fn step_energy_gradient_of(
+    kind: ElementKind,
+    x_prev: &[f64],
+    x_cur: &[f64],
+    lam: f64,
+    mu: f64,
+    grad: &mut [f64],
+) -> Option<f64> {
+    match kind {
+        ElementKind::Plane => {
+            step_energy_gradient(x_prev.try_into().ok()?, x_cur.try_into().ok()?, lam, mu, grad.try_into().ok()?)
+        }
+        ElementKind::Shell => crate::shell::element::step_energy_gradient(x_prev, x_cur, lam, mu, grad),
+    }
+}
+
+/// [`step_energy_derivatives`] for either element; `hess` is (2·`kind.element_dofs()`)²,
+/// row-major.
+#[inline]
+pub fn step_energy_derivatives_of(
+    kind: ElementKind,
+    x_prev: &[f64],
+    x_cur: &[f64],
+    lam: f64,
+    mu: f64,
+    grad: &mut [f64],
+    hess: &mut [f64],
+) -> Option<f64> {
+    match kind {
+        ElementKind::Plane => step_energy_derivatives(
+            x_prev.try_into().ok()?,
+            x_cur.try_into().ok()?,
+            lam,
+            mu,
+            grad.try_into().ok()?,
+            hess.try_into().ok()?,
+        ),
+        ElementKind::Shell => crate::shell::element::step_energy_derivatives(x_prev, x_cur, lam, mu, grad, hess),
+    }
+}
+
+/// Smallest det J over the Gauss points of either element (≤ 0: inverted or collapsed).
+pub fn min_gauss_det_of(kind: ElementKind, x: &[f64]) -> f64 {
+    match kind {
+        ElementKind::Plane => x.try_into().map(min_gauss_det).unwrap_or(f64::NAN),
+        ElementKind::Shell => crate::shell::element::min_gauss_det(x),
+    }
+}
+
+/// Element size for metrics: the area (plane) or the mid-surface area (shell).
+pub fn area_of(kind: ElementKind, x: &[f64]) -> f64 {
+    match kind {
+        ElementKind::Plane => x.try_into().map(area).unwrap_or(f64::NAN),
+        ElementKind::Shell => crate::shell::element::mid_surface_area(x),
+    }
+}
+
 /// 1/√3: the 2×2 Gauss abscissa (weights are 1).
 pub const GAUSS_ABSCISSA: f64 = 0.577_350_269_189_625_8;
 

@@ -1,0 +1,311 @@
+//! The shell element's kernels: free functions over one element's 24 coordinates,
+//! node-major (`x[6a..6a+3]` the mid-surface position of local node a, `x[6a+3..6a+6]`
+//! its director), local nodes counter-clockwise at (ξ, η) = (−1,−1), (1,−1), (1,1), (−1,1)
+//! as in [`crate::element`].
+//!
+//! Eq. 10–11 (after Parisch 1995): the brick's trilinear N̄ᵢ recombine into
+//! Nᵢ = N̄ᵢ − N̄ᵢ₊₄ = ζ Nₐ(ξ, η) on the director and Nᵢ₊₄ = N̄ᵢ + N̄ᵢ₊₄ = Nₐ(ξ, η) on the
+//! mid-surface position (the paper's nodes 1–4 lie at ζ = +1, 5–8 at ζ = −1), so
+//!
+//!   X(ξ, η, ζ) = Σₐ Nₐ(ξ, η) (xₐ + ζ dₐ),
+//!
+//! the brick whose top and bottom nodes are xₐ ± dₐ. Its 3×3 Jacobian is
+//! J = Σ_v X_v ⊗ G_v over eight "vector nodes" v = (a, position | director) with
+//! G = (∂Nₐ/∂ξ, ∂Nₐ/∂η, 0) for a position and (ζ∂Nₐ/∂ξ, ζ∂Nₐ/∂η, Nₐ) for a director;
+//! the step displacement gradient is A = Σ_v u_v ⊗ G_v. The step energy (Eq. 8 for one
+//! element, 3D isotropic linear elasticity, 2×2×2 Gauss, weights 1) is
+//!
+//!   uᵀ Kₑ(X) u = Σ_g det J · ψ(sym(A J⁻¹)),  ψ(ε) = λ (tr ε)² + 2μ ε:ε,
+//!
+//! with the 3D Lamé pair. Its gradient in (A, J) is analytic, ∂φ/∂A = det J · s J⁻ᵀ and
+//! ∂φ/∂J = det J (ψ J⁻ᵀ − Hᵀ s J⁻ᵀ) with H = A J⁻¹, s = ∂ψ/∂ε = 2λ tr ε I + 4μ ε; the
+//! Hessian differentiates that gradient with [`Dual`] numbers. Both are exact and include
+//! ∂K/∂X through J.
+
+use super::dual::{Dual, Scalar};
+use crate::element::{shape_derivatives, shape_functions, GAUSS_ABSCISSA};
+
+/// Coordinates per node: position (3) and director (3).
+pub const NODE_DOFS: usize = 6;
+/// Coordinates per element.
+pub const DOFS: usize = 4 * NODE_DOFS;
+
+/// The eight 2×2×2 Gauss points (ξ, η, ζ).
+pub fn gauss_points() -> [[f64; 3]; 8] {
+    let g = GAUSS_ABSCISSA;
+    let mut out = [[0.0; 3]; 8];
+    for (i, p) in out.iter_mut().enumerate() {
+        *p = [if i & 1 == 0 { -g } else { g }, if i & 2 == 0 { -g } else { g }, if i & 4 == 0 { -g } else { g }];
+    }
+    out
+}
+
+/// G_v for the eight vector nodes v = 2a (position of a) and 2a + 1 (director of a).
+#[inline]
+pub fn vector_node_gradients(xi: f64, eta: f64, zeta: f64) -> [[f64; 3]; 8] {
+    let n = shape_functions(xi, eta);
+    let g = shape_derivatives(xi, eta);
+    let mut out = [[0.0; 3]; 8];
+    for a in 0..4 {
+        out[2 * a] = [g[a][0], g[a][1], 0.0];
+        out[2 * a + 1] = [zeta * g[a][0], zeta * g[a][1], n[a]];
+    }
+    out
+}
+
+/// Σ_v V_v ⊗ G_v (row-major 3×3) for element values `v` (24, node-major).
+#[inline]
+pub fn gradient_in_reference(v: &[f64], g: &[[f64; 3]; 8]) -> [f64; 9] {
+    let mut out = [0.0; 9];
+    for (w, gw) in g.iter().enumerate() {
+        for k in 0..3 {
+            let c = v[3 * w + k];
+            for l in 0..3 {
+                out[3 * k + l] += c * gw[l];
+            }
+        }
+    }
+    out
+}
+
+/// Determinant of a row-major 3×3 matrix.
+#[inline]
+pub fn det3<T: Scalar>(m: &[T; 9]) -> T {
+    m[0] * (m[4] * m[8] - m[5] * m[7]) - m[1] * (m[3] * m[8] - m[5] * m[6]) + m[2] * (m[3] * m[7] - m[4] * m[6])
+}
+
+/// Adjugate (transposed cofactor matrix) of a row-major 3×3 matrix: M adj M = det M · I.
+#[inline]
+fn adj3<T: Scalar>(m: &[T; 9]) -> [T; 9] {
+    [
+        m[4] * m[8] - m[5] * m[7],
+        m[2] * m[7] - m[1] * m[8],
+        m[1] * m[5] - m[2] * m[4],
+        m[5] * m[6] - m[3] * m[8],
+        m[0] * m[8] - m[2] * m[6],
+        m[2] * m[3] - m[0] * m[5],
+        m[3] * m[7] - m[4] * m[6],
+        m[1] * m[6] - m[0] * m[7],
+        m[0] * m[4] - m[1] * m[3],
+    ]
+}
+
+#[inline]
+fn matmul<T: Scalar>(a: &[T; 9], b: &[T; 9]) -> [T; 9] {
+    std::array::from_fn(|i| {
+        let (r, c) = (i / 3, i % 3);
+        a[3 * r] * b[c] + a[3 * r + 1] * b[3 + c] + a[3 * r + 2] * b[6 + c]
+    })
+}
+
+/// det J at (ξ, η, ζ) for element coordinates `x` (24).
+pub fn jacobian_det(x: &[f64], xi: f64, eta: f64, zeta: f64) -> f64 {
+    det3(&gradient_in_reference(x, &vector_node_gradients(xi, eta, zeta)))
+}
+
+/// Smallest det J over the Gauss points (≤ 0: inverted or collapsed, stiffness undefined).
+pub fn min_gauss_det(x: &[f64]) -> f64 {
+    gauss_points().iter().map(|&[a, b, c]| jacobian_det(x, a, b, c)).fold(f64::INFINITY, f64::min)
+}
+
+/// Brick volume ∫ dV = Σ_g det J.
+pub fn volume(x: &[f64]) -> f64 {
+    gauss_points().iter().map(|&[a, b, c]| jacobian_det(x, a, b, c)).sum()
+}
+
+/// Mid-surface area ∫ |x_ξ × x_η| dξ dη (2×2 Gauss).
+pub fn mid_surface_area(x: &[f64]) -> f64 {
+    crate::element::GAUSS_POINTS
+        .iter()
+        .map(|&[xi, eta]| {
+            let g = shape_derivatives(xi, eta);
+            let mut t = [[0.0; 3]; 2];
+            for a in 0..4 {
+                for k in 0..3 {
+                    t[0][k] += g[a][0] * x[6 * a + k];
+                    t[1][k] += g[a][1] * x[6 * a + k];
+                }
+            }
+            let c = [
+                t[0][1] * t[1][2] - t[0][2] * t[1][1],
+                t[0][2] * t[1][0] - t[0][0] * t[1][2],
+                t[0][0] * t[1][1] - t[0][1] * t[1][0],
+            ];
+            (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]).sqrt()
+        })
+        .sum()
+}
+
+/// φ(A, J) = det J · ψ(sym(A J⁻¹)) and, when `grad` is given, its gradient
+/// (∂φ/∂A, ∂φ/∂J), both row-major 3×3. The caller checks det J > 0.
+#[inline]
+fn phi<T: Scalar>(a: &[T; 9], j: &[T; 9], lam: f64, mu: f64, grad: Option<&mut [T; 18]>) -> T {
+    let det = det3(j);
+    let adj = adj3(j);
+    let inv_det = T::cst(1.0) / det;
+    let ginv: [T; 9] = adj.map(|v| v * inv_det);
+    let h = matmul(a, &ginv);
+    let e: [T; 9] = std::array::from_fn(|i| (h[i] + h[3 * (i % 3) + i / 3]).scale(0.5));
+    let tr = e[0] + e[4] + e[8];
+    let mut ee = T::cst(0.0);
+    for v in &e {
+        ee = ee + *v * *v;
+    }
+    let psi = (tr * tr).scale(lam) + ee.scale(2.0 * mu);
+    if let Some(g) = grad {
+        // s = 2λ tr ε I + 4μ ε; sGt = s J⁻ᵀ.
+        let mut s: [T; 9] = e.map(|v| v.scale(4.0 * mu));
+        for d in [0, 4, 8] {
+            s[d] = s[d] + tr.scale(2.0 * lam);
+        }
+        let sgt: [T; 9] = std::array::from_fn(|i| {
+            let (k, l) = (i / 3, i % 3);
+            s[3 * k] * ginv[3 * l] + s[3 * k + 1] * ginv[3 * l + 1] + s[3 * k + 2] * ginv[3 * l + 2]
+        });
+        for i in 0..9 {
+            g[i] = det * sgt[i];
+        }
+        // ∂φ/∂J = det (ψ J⁻ᵀ − Hᵀ s J⁻ᵀ).
+        for i in 0..9 {
+            let (k, l) = (i / 3, i % 3);
+            let hts = h[k] * sgt[l] + h[3 + k] * sgt[3 + l] + h[6 + k] * sgt[6 + l];
+            g[9 + i] = det * (psi * ginv[3 * l + k] - hts);
+        }
+    }
+    psi * det
+}
+
+/// u = x_cur − x_prev.
+#[inline]
+fn displacement(x_prev: &[f64], x_cur: &[f64]) -> [f64; DOFS] {
+    std::array::from_fn(|i| x_cur[i] - x_prev[i])
+}
+
+/// Step energy uᵀ Kₑ(X_prev) u (Eq. 8 for one shell element and step), `None` if the
+/// previous configuration has det J ≤ 0 at a Gauss point.
+pub fn step_energy(x_prev: &[f64], x_cur: &[f64], lam: f64, mu: f64) -> Option<f64> {
+    let u = displacement(x_prev, x_cur);
+    let mut e = 0.0;
+    for [xi, eta, zeta] in gauss_points() {
+        let g = vector_node_gradients(xi, eta, zeta);
+        let j = gradient_in_reference(x_prev, &g);
+        if det3(&j).partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
+            return None;
+        }
+        e += phi(&gradient_in_reference(&u, &g), &j, lam, mu, None);
+    }
+    Some(e)
+}
+
+/// Chain a (A, J) gradient through G into the (u, X) nodal gradient (48: u then X).
+#[inline]
+fn accumulate_gradient(gphi: &[f64; 18], g: &[[f64; 3]; 8], gux: &mut [f64; 2 * DOFS]) {
+    for p in 0..2 {
+        for (v, gv) in g.iter().enumerate() {
+            for k in 0..3 {
+                let r = &gphi[9 * p + 3 * k..9 * p + 3 * k + 3];
+                gux[DOFS * p + 3 * v + k] += r[0] * gv[0] + r[1] * gv[1] + r[2] * gv[2];
+            }
+        }
+    }
+}
+
+/// (u, X) → (x_prev, x_cur) for a gradient: u = x_cur − x_prev, X = x_prev.
+#[inline]
+fn to_prev_cur(gux: &[f64; 2 * DOFS], grad: &mut [f64]) {
+    for i in 0..DOFS {
+        grad[i] = gux[DOFS + i] - gux[i];
+        grad[DOFS + i] = gux[i];
+    }
+}
+
+/// Step energy and its exact gradient in (x_prev, x_cur) (`grad`: 48 values, ∂/∂x_prev
+/// first). `None` if det J ≤ 0 at a Gauss point of x_prev.
+pub fn step_energy_gradient(x_prev: &[f64], x_cur: &[f64], lam: f64, mu: f64, grad: &mut [f64]) -> Option<f64> {
+    let u = displacement(x_prev, x_cur);
+    let mut gux = [0.0; 2 * DOFS];
+    let mut e = 0.0;
+    let mut gphi = [0.0; 18];
+    for [xi, eta, zeta] in gauss_points() {
+        let g = vector_node_gradients(xi, eta, zeta);
+        let j = gradient_in_reference(x_prev, &g);
+        if det3(&j).partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
+            return None;
+        }
+        e += phi(&gradient_in_reference(&u, &g), &j, lam, mu, Some(&mut gphi));
+        accumulate_gradient(&gphi, &g, &mut gux);
+    }
+    to_prev_cur(&gux, grad);
+    Some(e)
+}
+
+/// Step energy with its exact gradient (48) and Hessian (48×48 row-major, symmetric) in
+/// (x_prev, x_cur). `None` if det J ≤ 0 at a Gauss point of x_prev.
+pub fn step_energy_derivatives(
+    x_prev: &[f64],
+    x_cur: &[f64],
+    lam: f64,
+    mu: f64,
+    grad: &mut [f64],
+    hess: &mut [f64],
+) -> Option<f64> {
+    const N: usize = 2 * DOFS;
+    let u = displacement(x_prev, x_cur);
+    let mut gux = [0.0; N];
+    let mut hux = [0.0; N * N];
+    let mut e = 0.0;
+    for [xi, eta, zeta] in gauss_points() {
+        let g = vector_node_gradients(xi, eta, zeta);
+        let j = gradient_in_reference(x_prev, &g);
+        if det3(&j).partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
+            return None;
+        }
+        let a = gradient_in_reference(&u, &g);
+        let ad: [Dual<18>; 9] = std::array::from_fn(|i| Dual::var(a[i], i));
+        let jd: [Dual<18>; 9] = std::array::from_fn(|i| Dual::var(j[i], 9 + i));
+        let mut gd = [Dual::<18>::cst(0.0); 18];
+        e += phi(&ad, &jd, lam, mu, Some(&mut gd)).v;
+        let gphi: [f64; 18] = gd.map(|d| d.v);
+        accumulate_gradient(&gphi, &g, &mut gux);
+        // hφ[r][c], r, c = 9p + 3k + l; t[r][(q, w, m)] = Σ_n hφ[r][9q + 3m + n] G_w,n.
+        let mut t = [[0.0; N]; 18];
+        for (r, tr) in t.iter_mut().enumerate() {
+            let hr = &gd[r].d;
+            for q in 0..2 {
+                for (w, gw) in g.iter().enumerate() {
+                    for m in 0..3 {
+                        let c = 9 * q + 3 * m;
+                        tr[DOFS * q + 3 * w + m] = hr[c] * gw[0] + hr[c + 1] * gw[1] + hr[c + 2] * gw[2];
+                    }
+                }
+            }
+        }
+        for p in 0..2 {
+            for (v, gv) in g.iter().enumerate() {
+                for k in 0..3 {
+                    let row = DOFS * p + 3 * v + k;
+                    let r0 = 9 * p + 3 * k;
+                    let (t0, t1, t2) = (&t[r0], &t[r0 + 1], &t[r0 + 2]);
+                    let out = &mut hux[row * N..(row + 1) * N];
+                    for c in 0..N {
+                        out[c] += gv[0] * t0[c] + gv[1] * t1[c] + gv[2] * t2[c];
+                    }
+                }
+            }
+        }
+    }
+    to_prev_cur(&gux, grad);
+    for r in 0..DOFS {
+        for c in 0..DOFS {
+            let uu = hux[r * N + c];
+            let ux = hux[r * N + DOFS + c];
+            let xu = hux[(DOFS + r) * N + c];
+            let xx = hux[(DOFS + r) * N + DOFS + c];
+            hess[r * N + c] = uu - ux - xu + xx;
+            hess[r * N + DOFS + c] = xu - uu;
+            hess[(DOFS + r) * N + c] = ux - uu;
+            hess[(DOFS + r) * N + DOFS + c] = uu;
+        }
+    }
+    Some(e)
+}
