@@ -1,6 +1,7 @@
 // Actual Morph, the page: demos, the solved path drawn and played back, compare, editor.
 import './styles.css';
 import { DEMOS, demo } from './demos/index';
+import { DetailController } from './detail/index';
 import { Editor, type ChangeMode } from './editor/editor';
 import * as M from './editor/model';
 import { Playback, type LoopMode } from './playback/clock';
@@ -103,6 +104,9 @@ const client = new SolverClient({
 const editor = new Editor($('#editor'));
 const mainHost = $('#morph-view');
 const view = new MorphView(mainHost);
+/** Detailed outlines and images per key, drawn over the morph (web/detail/). */
+const detail = new DetailController(view, $('#detail'));
+detail.onError = (m) => banner(m);
 const pb = new Playback();
 const compare = new CompareViews($('#compare'));
 
@@ -185,6 +189,7 @@ function accept(r: PathResult, problem: Problem, fit: boolean, preview = false):
   debug.problem = problem;
   debug.quads = [...quads];
   debug.nFrames = r.nFrames;
+  detail.setProblem(problem);
   view.setData(viewData(shown), fit);
   pb.setFrames(r.nFrames);
   const scrub = $('#scrub') as HTMLInputElement;
@@ -480,6 +485,7 @@ function loadDemo(id: string): void {
   delete debug.timings.demoFirstDraw;
   delete debug.timings.demoSolvedDraw;
   const p = d.problem();
+  void detail.loadDemo(d.detail ?? null, p);
   editor.history.push(editor.project);
   editor.load(M.fromProblem(p));
   editor.backgrounds.clear();
@@ -617,6 +623,7 @@ function bindControls(): void {
     if (!f) return;
     try {
       const p = parseProblem(await readText(f));
+      void detail.loadDemo(null, p);
       editor.history.push(editor.project);
       editor.load(M.fromProblem(p));
       demoId = null;
@@ -669,6 +676,9 @@ if (saved) {
   editor.load(saved.project, true);
   demoId = saved.demo;
   edited = saved.display.edited === true;
+  const restored = M.toProblem(saved.project);
+  const spec = demoId ? demo(demoId)?.detail : undefined;
+  if (spec && !M.isIncomplete(restored)) void detail.loadDemo(spec, restored);
   syncControls();
   setMode('morph');
   document.body.dataset.restored = 'true';

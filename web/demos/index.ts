@@ -4,6 +4,8 @@ import barRot90 from './bar-rot90.json';
 import barRot180 from './bar-rot180.json';
 import gymnastAbc from './gymnast-abc.json';
 import gymnastAb from './gymnast-ab.json';
+import vase from './vase.json';
+import { FIGURE_DETAIL, VASE_DETAIL, type DetailDemoSpec } from './detail-demos';
 import { problemFromJson, type Problem } from '../solver/problem';
 
 export interface Demo {
@@ -11,6 +13,8 @@ export interface Demo {
   label: string;
   title: string;
   problem: () => Problem;
+  /** Detailed outlines (and images) per key, drawn over the coarse mesh. */
+  detail?: DetailDemoSpec;
 }
 
 export const DEMOS: Demo[] = [
@@ -19,6 +23,8 @@ export const DEMOS: Demo[] = [
   { id: 'bar-rot180', label: 'Bar 180°', title: 'The bar rotated by 180°: a linear blend collapses it to a point', problem: () => problemFromJson(barRot180) },
   { id: 'gymnast-abc', label: 'Gymnast ABC', title: 'Three key poses: arms swing, legs spread (35 quads)', problem: () => problemFromJson(gymnastAbc) },
   { id: 'gymnast-ab', label: 'Gymnast AB', title: 'Two key poses (35 quads)', problem: () => problemFromJson(gymnastAb) },
+  { id: 'figure-detail', label: 'Figure (detail)', title: 'A detailed figure (head, hands, fingers, feet) carried by the gymnast’s 35 quads; image morph of two costumes', problem: () => problemFromJson(gymnastAb), detail: FIGURE_DETAIL },
+  { id: 'vase', label: 'Circle → vase', title: 'A circle becomes a vase: 28 coarse quads carry the detailed profile; an orange morphs into porcelain', problem: () => problemFromJson(vase), detail: VASE_DETAIL },
 ];
 
 export function demo(id: string): Demo | undefined {

@@ -19,6 +19,8 @@ export interface ViewStyle {
   wireframe: boolean;
   /** Draw every n-th frame faintly behind the current one (0 = off). */
   onionEvery: number;
+  /** Draw the body's patches (off when an overlay, e.g. a detailed shape, draws it). */
+  body?: boolean;
 }
 
 export interface SourceImage {
@@ -195,6 +197,12 @@ export class MorphView {
   private readonly resizeObserver: ResizeObserver;
   /** Called after each render with the frame drawn. */
   onDrawn: ((frame: number) => void) | null = null;
+  /** Extra content in world units drawn with the path (e.g. a detailed shape). */
+  readonly overlay = new THREE.Group();
+  /** Called before each render with the frame about to be drawn (to update the overlay). */
+  beforeRender: ((frame: number) => void) | null = null;
+  /** Also fit this box (content beyond the mesh, e.g. a detailed outline). */
+  fitExtra: Box | null = null;
 
   private readonly warn: HTMLElement;
 
@@ -228,6 +236,7 @@ export class MorphView {
       });
     this.material = mk(1);
     this.onionMaterial = mk(0.16);
+    this.scene.add(this.overlay);
     this.resizeObserver = new ResizeObserver(() => this.resize());
     this.resizeObserver.observe(host);
     this.resize();
@@ -257,7 +266,7 @@ export class MorphView {
     this.heatScale = data ? new HeatScale(data.result.energyDensity) : null;
     if (topologyChanged) this.rebuild();
     else this.updateUv();
-    if (fit && data) this.fit(bounds(data.result.frames));
+    if (fit && data) this.fit(this.fitExtra ? bounds([this.fitExtra.minX, this.fitExtra.minY, this.fitExtra.maxX, this.fitExtra.maxY], bounds(data.result.frames)) : bounds(data.result.frames));
     this.frame = Math.min(this.frame, Math.max(0, this.nFrames - 1));
     this.refresh();
   }
@@ -293,6 +302,7 @@ export class MorphView {
   /** Draw now (synchronously). */
   render(): void {
     this.pending = false;
+    this.beforeRender?.(this.frame);
     this.renderer.render(this.scene, this.camera);
     this.onDrawn?.(this.frame);
   }
@@ -420,6 +430,8 @@ export class MorphView {
     const r = this.data.result;
     const f = this.frame;
     const nq = r.nQuads;
+    const drawBody = this.style.body !== false;
+    this.body.mesh.visible = this.body.outline.visible = drawBody;
     this.body.setFrame(r.frames, f, r.nNodes, 0);
     this.body.setQuadColours(this.heatTints(f), r.inverted, f * nq);
     // Wireframe: every element edge.
@@ -445,7 +457,7 @@ export class MorphView {
   private updateOnion(): void {
     const d = this.data!;
     const r = d.result;
-    const n = this.style.onionEvery;
+    const n = this.style.body === false ? 0 : this.style.onionEvery;
     if (this.onionFor.r === r && this.onionFor.n === n && this.onionFor.colour === this.style.colour) return;
     this.onionFor = { r, n, colour: this.style.colour };
     const wanted: number[] = [];
