@@ -351,6 +351,8 @@ function metrics(): void {
       return [dt, dd];
     }),
   );
+  plot.hidden = !solved;
+  $('.plot-key').hidden = !solved;
   $('#u-solve').textContent = solved ? `U = ${fmt(solved.result.energy, 4)}` : '';
   $('#u-linear').textContent = solved?.linear ? `U = ${fmt(solved.linear.energy, 4)}` : solved ? 'not available' : '';
   reportTable($<HTMLTableElement>('#report'), solved?.result.report ?? null);
@@ -458,9 +460,12 @@ async function setLoaded(l: Loaded): Promise<void> {
   keyShown = null;
   pickedFor = null;
   if (l.problem) {
+    // Steps: the file's, unless the page's URL asks for others (?steps=16).
+    const want = Number(new URLSearchParams(location.search).get('steps'));
+    const steps = Number.isInteger(want) && want >= 1 && want <= 1024 ? want : l.problem.steps;
     const opts = [...stepsSel.options].map((o) => Number(o.value));
-    if (!opts.includes(l.problem.steps)) stepsSel.add(new Option(String(l.problem.steps), String(l.problem.steps)));
-    stepsSel.value = String(l.problem.steps);
+    if (!opts.includes(steps)) stepsSel.add(new Option(String(steps), String(steps)));
+    stepsSel.value = String(steps);
   }
   pb.pause();
   pb.setFrames(1);
@@ -595,10 +600,10 @@ function buildDetail(s: Solved, l: Loaded): void {
     s.detail = S.buildDetail(quadArray(s.problem), kp, kd, nk, l.surfaces as S.Mesh3[], DETAIL_RESOLUTION);
     detailTris = s.detail.triangles();
     debug.timings.detailMs = performance.now() - t0;
-    const missed = Array.from({ length: nk }, (_, k) => s.detail!.keyMissed(k));
+    const missed = Array.from({ length: nk }, (_, k) => s.detail!.keyMissed(k).reduce((a, b) => a + b, 0));
     detailNote(
       `Fine surfaces: ${l.names.join(', ')}; elevation maps at resolution ${s.detail.resolution}` +
-        (missed.some((m) => m > 0) ? `; samples that missed the surface per key: ${missed.join(', ')}.` : '.'),
+        (missed.some((m) => m > 0) ? `; grid vertices that missed the fine surface, per key: ${missed.join(', ')}.` : '.'),
     );
   } catch (e) {
     // The path is good; only the fine surfaces do not fit this mesh (e.g. a picked mesh

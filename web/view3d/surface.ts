@@ -16,7 +16,8 @@ export interface TriSurface {
 export interface SurfaceDetail {
   triangles(): Uint32Array;
   surfaceAt(positions: Float64Array, directors: Float64Array, segment: number, t: number): Float64Array;
-  keyMissed(k: number): number;
+  /** 1 per rebuilt-surface vertex of key k whose ray missed (filled from neighbours). */
+  keyMissed(k: number): Uint8Array;
   readonly resolution: number;
   free?(): void;
 }
