@@ -303,7 +303,8 @@ function fitCamera(): void {
   if (!loaded) return;
   const box = new THREE.Box3();
   loaded.problem?.keys.forEach((k) => boxOf(k.flat(), box));
-  loaded.surfaces.forEach((s) => s && boxOf(s.positions, box));
+  // A picked mesh may cover a small part of the surfaces: frame the mesh then.
+  if (loaded.id !== 'picked' || !loaded.problem) loaded.surfaces.forEach((s) => s && boxOf(s.positions, box));
   if (box.isEmpty()) return;
   vSolve.fit(box, up);
   vLinear.copyCamera(vSolve);

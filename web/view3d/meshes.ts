@@ -7,7 +7,16 @@ export const PATCH_COLOUR = 0x8fb3de;
 export const EDGE_COLOUR = 0x1b2a4a;
 
 export function surfaceMaterial(colour = SURFACE_COLOUR): THREE.MeshStandardMaterial {
-  return new THREE.MeshStandardMaterial({ color: colour, roughness: 0.55, metalness: 0.04, side: THREE.DoubleSide });
+  // Pushed back a little in depth so that mesh lines lying on the surface stay in front.
+  return new THREE.MeshStandardMaterial({
+    color: colour,
+    roughness: 0.55,
+    metalness: 0.04,
+    side: THREE.DoubleSide,
+    polygonOffset: true,
+    polygonOffsetFactor: 1,
+    polygonOffsetUnits: 1,
+  });
 }
 
 /** The coarse mesh: every quad a bilinear patch sampled on a G × G grid. */
@@ -51,15 +60,19 @@ export class PatchMesh {
       }
     this.edgePairs = Uint32Array.from(pairs);
     this.edgeGeo.setAttribute('position', new THREE.BufferAttribute(new Float32Array(pairs.length * 3), 3));
-    this.edges = new THREE.LineSegments(
-      this.edgeGeo,
-      new THREE.LineBasicMaterial({ color: EDGE_COLOUR, depthTest: false, transparent: true, opacity: 0.85 }),
-    );
+    // Visible edges in front; the hidden ones faint (the shape reads as a solid, the mesh stays whole).
+    this.edges = new THREE.LineSegments(this.edgeGeo, new THREE.LineBasicMaterial({ color: EDGE_COLOUR, transparent: true, opacity: 0.9 }));
     this.edges.renderOrder = 2;
+    const hidden = new THREE.LineSegments(
+      this.edgeGeo,
+      new THREE.LineBasicMaterial({ color: EDGE_COLOUR, depthTest: false, depthWrite: false, transparent: true, opacity: 0.16 }),
+    );
+    hidden.renderOrder = 3;
+    this.edges.add(hidden);
     this.nodeGeo.setAttribute('position', new THREE.BufferAttribute(new Float32Array(nNodes * 3), 3));
     this.nodes = new THREE.Points(
       this.nodeGeo,
-      new THREE.PointsMaterial({ color: EDGE_COLOUR, size: 5, sizeAttenuation: false, depthTest: false, transparent: true }),
+      new THREE.PointsMaterial({ color: EDGE_COLOUR, size: 5, sizeAttenuation: false }),
     );
     this.nodes.renderOrder = 3;
     this.group.add(this.surface, this.edges, this.nodes);
