@@ -10,8 +10,6 @@ import type { Anchors, Detail } from './core';
 
 /** Grid points located per core call (≈ 10–40 ms of the page's time). */
 const CHUNK_POINTS = 1200;
-/** Rows of the boundary ribbon (between the mesh edge and the outline). */
-const RIBBON = 3;
 
 export interface KeyImage {
   image: TexImageSource;
@@ -116,34 +114,33 @@ export class ImageMorph {
     const nx = Math.max(1, Math.ceil(w / step));
     const ny = Math.max(1, Math.ceil(h / step));
     const elevations = keys.map((_, k) => detail.elevations(k));
-    // The boundary ribbon: rows between the mesh edge's samples (the outline with zero
-    // elevations) and the outline's (key 0's elevations), so the image reaches the outline
-    // exactly; the grid cells there are cut off where they cross it.
+    // The boundary ribbon: rows of points at elevations (min(e, 0) − c, min(e, 0), e) on
+    // every boundary sample (the core's outline of key 0 at those elevations): from one and
+    // a half grid cells inside, past the mesh edge, to the outline itself, so the image
+    // reaches the outline exactly where the grid's cells are cut off along it.
     const key0 = keys[0]!;
-    const base = detail.outline(key0, new Float64Array(elevations[0]!.length));
-    const top = detail.outline(key0, elevations[0]!);
-    const bp = base.points();
-    const tp = top.points();
-    const ringSizes = top.ringSizes();
-    base.free();
-    top.free();
-    const nr = bp.length / 2;
+    const e0 = elevations[0]!;
+    const c = 1.5 * step;
+    const rowsE = [e0.map((e) => Math.min(e, 0) - c), e0.map((e) => Math.min(e, 0)), e0];
+    const rowPts = rowsE.map((e) => {
+      const o = detail.outline(key0, e);
+      const p = o.points();
+      o.free();
+      return p;
+    });
+    const ringOutline = detail.outline(key0, e0);
+    const ringSizes = ringOutline.ringSizes();
+    ringOutline.free();
+    const nr = rowPts[0]!.length / 2;
     const ng = (nx + 1) * (ny + 1);
-    const np = ng + nr * (RIBBON + 1);
+    const np = ng + nr * rowPts.length;
     const pts = new Float64Array(2 * np);
     for (let j = 0, p = 0; j <= ny; j++)
       for (let i = 0; i <= nx; i++) {
         pts[p++] = box.minX + (i * w) / nx;
         pts[p++] = box.minY + (j * h) / ny;
       }
-    for (let r = 0; r <= RIBBON; r++) {
-      const f = r / RIBBON;
-      for (let i = 0; i < nr; i++) {
-        const o = 2 * (ng + r * nr + i);
-        pts[o] = bp[2 * i]! + f * (tp[2 * i]! - bp[2 * i]!);
-        pts[o + 1] = bp[2 * i + 1]! + f * (tp[2 * i + 1]! - bp[2 * i + 1]!);
-      }
-    }
+    rowPts.forEach((rp, r) => pts.set(rp, 2 * (ng + r * nr)));
     const kinds = new Uint8Array(np);
     const index = new Uint32Array(np);
     const chunks: { anchors: Anchors; from: number; n: number }[] = [];
@@ -220,7 +217,7 @@ export class ImageMorph {
         if (ok(a, d, c)) tri.push(a, d, c);
       }
     // Ribbon quads between consecutive samples of each ring and consecutive rows.
-    for (let r = 0; r < RIBBON; r++)
+    for (let r = 0; r + 1 < rowPts.length; r++)
       for (let ring = 0, at = 0; ring < ringSizes.length; at += ringSizes[ring]!, ring++) {
         const m = ringSizes[ring]!;
         for (let i = 0; i < m; i++) {
@@ -235,7 +232,10 @@ export class ImageMorph {
       const t = new THREE.Texture(im.image);
       t.colorSpace = THREE.NoColorSpace;
       t.wrapS = t.wrapT = THREE.ClampToEdgeWrapping;
-      t.anisotropy = 4;
+      // No mipmaps: the images are drawn near their own size, and trilinear sampling of
+      // two textures is the costly part of a frame in software WebGL.
+      t.minFilter = THREE.LinearFilter;
+      t.generateMipmaps = false;
       t.needsUpdate = true;
       return t;
     });

@@ -5,12 +5,12 @@
 import type { DetailDemoSpec } from '../demos/detail-demos';
 import { keyName } from '../editor/model';
 import type { MorphView } from '../scene/view';
-import { bounds, type Box } from '../scene/shape';
+import type { Box } from '../scene/shape';
 import type { Problem } from '../solver/problem';
 import { DetailError, detailError, loadCore, type Core, type Detail, type Rings } from './core';
 import type { GridStats, KeyImage } from './image-morph';
 import { DetailLayer, type LayerStyle } from './layer';
-import { fitRings, parseSvgOutline, ringsBox } from './svg';
+import { areaCentroid, fitRings, parseSvgOutline, ringsBox } from './svg';
 
 interface Slot {
   /** As imported (world units, y up) and where its image goes. */
@@ -44,8 +44,8 @@ function el<K extends keyof HTMLElementTagNameMap>(tag: K, props: Record<string,
   return e;
 }
 
-/** Image-morph grid cells along the longer side of key 0's shape. */
-const GRID_CELLS = 130;
+/** Image-morph grid cells along the longer side of key 0's shape (the boundary ribbon gives the edge; inside, ~5 cells an element follow the bilinear map). */
+const GRID_CELLS = 72;
 
 function fmtInt(n: number): string {
   return n.toLocaleString('en-US').replace(/,/g, ' ');
@@ -74,6 +74,8 @@ export class DetailController {
   private paint: DetailDemoSpec['paint'] | null = null;
   private gridTimer: ReturnType<typeof setTimeout> | null = null;
   private gridGen = 0;
+  /** Per key, the fit's scale adjustment (fit mode: tried until the mesh covers the outline). */
+  private fitScale: number[] = [];
   private buildNote = '';
   private imageNote = '';
   private readonly keysHost: HTMLElement;
@@ -126,7 +128,7 @@ export class DetailController {
       void this.rebuild(true);
     });
     const place = el('select', { id: 'detail-place' });
-    place.append(el('option', { value: 'drawn', textContent: 'as drawn' }), el('option', { value: 'fit', textContent: 'fit to the key’s mesh' }));
+    place.append(el('option', { value: 'drawn', textContent: 'as drawn' }), el('option', { value: 'fit', textContent: 'fit to mesh' }));
     place.addEventListener('change', () => {
       this.placement = place.value === 'fit' ? 'fit' : 'drawn';
       void this.rebuild(true);
@@ -141,7 +143,7 @@ export class DetailController {
           'Per key, an outline (SVG) and optionally an image. The outline is stored as elevations along the mesh boundary; every frame draws its solved mesh plus the elevations blended between its keys.',
       }),
       this.keysHost,
-      el('label', { className: 'row', title: 'SVG user units are mesh units (y flipped); “fit” scales the outline onto the key’s mesh' }, 'Placement', place),
+      el('label', { className: 'row', title: 'As drawn: SVG user units are mesh units (y flipped). Fit: the outline is scaled and moved to the key mesh’s area and centre.' }, 'Placement', place),
       el('label', { className: 'row', title: 'Elevation samples per boundary edge (the same on every key)' }, 'Samples per edge', res),
       el('div', { className: 'detail-show' }, check('detail-outline', 'Outline', 'outline'), check('detail-fill', 'Filled shape', 'fill'), check('detail-image', 'Image morph', 'image'), check('detail-mesh', 'Mesh', 'mesh')),
       this.status,
@@ -284,11 +286,13 @@ export class DetailController {
     const s = this.slots[k]?.source;
     if (!s || !this.problem) return null;
     if (this.placement === 'drawn') return { rings: s.rings, rect: s.rect };
+    // The mesh of key k as one region: its quads' area and centroid.
     const key = this.problem.keys[k]!;
-    const mesh = bounds(key.flat());
-    const fitted = fitRings([...s.rings, new Float64Array([s.rect.minX, s.rect.minY, s.rect.maxX, s.rect.maxY])], mesh);
-    const r = fitted.pop()!;
-    return { rings: fitted, rect: { minX: r[0]!, minY: r[1]!, maxX: r[2]!, maxY: r[3]! } };
+    const quads = this.problem.quads.map((q) => new Float64Array(q.flatMap((n) => key[n]!)));
+    const target = areaCentroid(quads);
+    const map = fitRings(s.rings, { ...target, area: target.area * (this.fitScale[k] ?? 1) ** 2 });
+    const r = map(new Float64Array([s.rect.minX, s.rect.minY, s.rect.maxX, s.rect.maxY]));
+    return { rings: s.rings.map(map), rect: { minX: r[0]!, minY: r[1]!, maxX: r[2]!, maxY: r[3]! } };
   }
 
   private setDetail(d: Detail | null): void {
@@ -318,12 +322,12 @@ export class DetailController {
     const fingerprint = JSON.stringify([p.quads, p.keys, this.resolution, this.placement]);
     if (!force && fingerprint === this.builtFor) return;
     const c = await this.loadCore();
-    const placed = this.slots.map((_, k) => this.placed(k)!);
-    const pts: number[] = [];
-    const sizes: number[] = [];
-    for (const o of placed) for (const r of o.rings) (pts.push(...r), sizes.push(r.length / 2));
     const t0 = performance.now();
-    try {
+    const attempt = () => {
+      const placed = this.slots.map((_, k) => this.placed(k)!);
+      const pts: number[] = [];
+      const sizes: number[] = [];
+      for (const o of placed) for (const r of o.rings) (pts.push(...r), sizes.push(r.length / 2));
       const d = c.buildDetail(
         new Uint32Array(p.quads.flat()),
         new Float64Array(p.keys.flat(2)),
@@ -333,6 +337,27 @@ export class DetailController {
         new Uint32Array(placed.map((o) => o.rings.length)),
         JSON.stringify({ resolution: this.resolution }),
       );
+      return { d, placed };
+    };
+    try {
+      // Fit mode: area and centre matched to the mesh's, then the scale of a key whose
+      // outline the mesh does not cover adjusted by up to ±9 %.
+      this.fitScale = this.slots.map(() => 1);
+      const tries = this.slots.map(() => 0);
+      const SCALES = [1, 0.97, 1.03, 0.94, 1.06, 0.91, 1.09];
+      let built: ReturnType<typeof attempt> | null = null;
+      for (;;) {
+        try {
+          built = attempt();
+          break;
+        } catch (e) {
+          const de = detailError(e);
+          const k = de.key;
+          if (this.placement !== 'fit' || de.code !== 'outline-not-covered' || k === undefined || ++tries[k]! >= SCALES.length) throw de;
+          this.fitScale[k] = SCALES[tries[k]!]!;
+        }
+      }
+      const { d, placed } = built;
       const ms = performance.now() - t0;
       this.builtFor = fingerprint;
       this.debug.builds++;
@@ -359,9 +384,10 @@ export class DetailController {
       this.scheduleGrid(force ? 0 : 250);
     } catch (e) {
       const de = e instanceof DetailError ? e : detailError(e);
+      this.fitScale = [];
       this.setDetail(null);
       const who = de.key !== undefined ? `Key ${keyName(de.key)}: ` : '';
-      const hint = de.code === 'outline-not-covered' && this.placement === 'drawn' ? ' (if the SVG is drawn at another scale, choose Placement “fit to the key’s mesh”)' : '';
+      const hint = de.code === 'outline-not-covered' && this.placement === 'drawn' ? ' (if the SVG is drawn at another scale, choose Placement “fit to mesh”)' : '';
       const msg = `${who}${de.message}${hint}`;
       this.debug.error = { code: de.code, message: msg, ...(de.key !== undefined ? { key: de.key } : {}) };
       if (de.key !== undefined && this.slots[de.key]) this.slots[de.key]!.error = de.code;

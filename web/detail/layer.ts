@@ -3,15 +3,14 @@
 // between its two keys) as a filled shape and a line, the coarse mesh over it, and the
 // image morph (image-morph.ts). Geometry comes from the core; this file only draws.
 import * as THREE from 'three';
-import { LineMaterial } from 'three/examples/jsm/lines/LineMaterial.js';
-import { LineSegments2 } from 'three/examples/jsm/lines/LineSegments2.js';
-import { LineSegmentsGeometry } from 'three/examples/jsm/lines/LineSegmentsGeometry.js';
 import type { MorphView } from '../scene/view';
 import { meshEdges } from '../scene/shape';
 import { rings, type Detail, type Rings } from './core';
 import { ImageMorph } from './image-morph';
 
 const FILL = 0xd9a441;
+/** Outline width on screen (CSS px). */
+const LINE_PX = 2;
 const INK = 0x1d2430;
 export const FILL_RGB = [0xd9, 0xa4, 0x41] as const;
 
@@ -77,10 +76,12 @@ export class DetailLayer {
   private quads: Uint32Array = new Uint32Array();
   private readonly fill: THREE.Mesh;
   private readonly fillGeometry = new THREE.BufferGeometry();
-  private readonly line: LineSegments2;
-  private readonly lineMaterial: LineMaterial;
+  private readonly line: THREE.Mesh;
+  private readonly lineGeometry = new THREE.BufferGeometry();
   private readonly wire: THREE.LineSegments;
   private wireEdges: number[] = [];
+  private lineCapacity = -1;
+  private linePos = new Float32Array();
   private drawn: { result: unknown; frame: number; style: string } = { result: null, frame: -1, style: '' };
   private style: LayerStyle = { outline: true, fill: true, image: true, mesh: true };
   readonly image: ImageMorph;
@@ -97,8 +98,7 @@ export class DetailLayer {
     );
     this.fill.renderOrder = 5;
     this.fill.frustumCulled = false;
-    this.lineMaterial = new LineMaterial({ color: INK, linewidth: 2.2, worldUnits: false, depthTest: false, depthWrite: false });
-    this.line = new LineSegments2(new LineSegmentsGeometry(), this.lineMaterial);
+    this.line = new THREE.Mesh(this.lineGeometry, new THREE.MeshBasicMaterial({ color: INK, depthTest: false, depthWrite: false, side: THREE.DoubleSide }));
     this.line.renderOrder = 8;
     this.line.frustumCulled = false;
     this.wire = new THREE.LineSegments(
@@ -172,27 +172,7 @@ export class DetailLayer {
     // Outline.
     this.line.visible = this.style.outline;
     if (this.style.outline) {
-      let n = 0;
-      for (const ring of rs) n += ring.length / 2;
-      const seg = new Float32Array(n * 6);
-      let p = 0;
-      for (const ring of rs)
-        for (let i = 0, m = ring.length / 2; i < m; i++) {
-          const j = (i + 1) % m;
-          seg[p++] = ring[2 * i]!;
-          seg[p++] = ring[2 * i + 1]!;
-          seg[p++] = 0;
-          seg[p++] = ring[2 * j]!;
-          seg[p++] = ring[2 * j + 1]!;
-          seg[p++] = 0;
-        }
-      this.line.geometry.dispose();
-      const g = new LineSegmentsGeometry();
-      g.setPositions(seg);
-      this.line.geometry = g;
-      const size = this.view.renderer.getDrawingBufferSize(new THREE.Vector2());
-      this.lineMaterial.resolution.set(size.x, size.y);
-      this.lineMaterial.linewidth = 2.2 * this.view.renderer.getPixelRatio();
+      this.updateLine(rs);
     }
     // The coarse mesh.
     this.wire.visible = this.style.mesh;
@@ -217,5 +197,56 @@ export class DetailLayer {
     }
     this.lastUpdateMs = performance.now() - t0;
     this.onUpdate?.(f, this.lastUpdateMs);
+  }
+
+  /**
+   * The outline as a ribbon of triangles LINE_PX wide on screen (each point offset both
+   * ways along the bisecting normal), one buffer updated in place: cheaper than fat-line
+   * instancing in software WebGL.
+   */
+  private updateLine(rs: Rings): void {
+    let n = 0;
+    for (const ring of rs) n += ring.length / 2;
+    if (n !== this.lineCapacity) {
+      this.lineCapacity = n;
+      this.linePos = new Float32Array(n * 2 * 3);
+      const index: number[] = [];
+      let at = 0;
+      for (const ring of rs) {
+        const m = ring.length / 2;
+        for (let i = 0; i < m; i++) {
+          const [a, b] = [2 * (at + i), 2 * (at + ((i + 1) % m))];
+          index.push(a, b, b + 1, a, b + 1, a + 1);
+        }
+        at += m;
+      }
+      this.lineGeometry.dispose();
+      this.lineGeometry.setIndex(index);
+      this.lineGeometry.setAttribute('position', new THREE.BufferAttribute(this.linePos, 3));
+    }
+    // World units per CSS pixel, from the view's projection.
+    const [x0] = this.view.toScreen(0, 0);
+    const [x1] = this.view.toScreen(1, 0);
+    const hw = (0.5 * LINE_PX) / Math.max(1e-9, Math.abs(x1 - x0));
+    const p = this.linePos;
+    let o = 0;
+    for (const ring of rs) {
+      const m = ring.length / 2;
+      for (let i = 0; i < m; i++) {
+        const [px, py] = [ring[2 * ((i + m - 1) % m)]!, ring[2 * ((i + m - 1) % m) + 1]!];
+        const [nx, ny] = [ring[2 * ((i + 1) % m)]!, ring[2 * ((i + 1) % m) + 1]!];
+        let [dx, dy] = [nx - px, ny - py];
+        const L = Math.hypot(dx, dy) || 1;
+        [dx, dy] = [dx / L, dy / L];
+        const [x, y] = [ring[2 * i]!, ring[2 * i + 1]!];
+        p[o++] = x - dy * hw;
+        p[o++] = y + dx * hw;
+        p[o++] = 0;
+        p[o++] = x + dy * hw;
+        p[o++] = y - dx * hw;
+        p[o++] = 0;
+      }
+    }
+    this.lineGeometry.attributes.position!.needsUpdate = true;
   }
 }

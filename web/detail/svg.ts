@@ -178,18 +178,45 @@ export function ringsBox(rs: Rings): Box {
   return b;
 }
 
-/** Scale (uniformly) and move rings so their bounding box fits `target`'s, centred. */
-export function fitRings(rs: Rings, target: Box): Rings {
-  const b = ringsBox(rs);
-  const s = Math.min((target.maxX - target.minX) / (b.maxX - b.minX || 1), (target.maxY - target.minY) / (b.maxY - b.minY || 1));
-  const [cx, cy] = [(b.minX + b.maxX) / 2, (b.minY + b.maxY) / 2];
-  const [tx, ty] = [(target.minX + target.maxX) / 2, (target.minY + target.maxY) / 2];
-  return rs.map((r) => {
+/** Area and centroid of a region: rings by the even-odd rule (signed areas, orientation-free). */
+export function areaCentroid(rs: Rings): { area: number; cx: number; cy: number } {
+  // Each ring's |area| counts positive; holes are rare in outlines and make the fit approximate only.
+  let A = 0;
+  let X = 0;
+  let Y = 0;
+  for (const r of rs) {
+    let a = 0;
+    let x = 0;
+    let y = 0;
+    for (let i = 0, n = r.length / 2; i < n; i++) {
+      const j = (i + 1) % n;
+      const c = r[2 * i]! * r[2 * j + 1]! - r[2 * j]! * r[2 * i + 1]!;
+      a += c;
+      x += (r[2 * i]! + r[2 * j]!) * c;
+      y += (r[2 * i + 1]! + r[2 * j + 1]!) * c;
+    }
+    const s = Math.sign(a) || 1;
+    A += (s * a) / 2;
+    X += (s * x) / 6;
+    Y += (s * y) / 6;
+  }
+  return { area: A, cx: X / (A || 1), cy: Y / (A || 1) };
+}
+
+/**
+ * Scale (uniformly) and move rings so that their area and centroid are `target`'s (e.g. a
+ * key's mesh): an outline drawn at another scale or place, traced around the same shape.
+ * The extra `carry` rings (e.g. an image rectangle) move with them.
+ */
+export function fitRings(rs: Rings, target: { area: number; cx: number; cy: number }): (r: Float64Array) => Float64Array {
+  const own = areaCentroid(rs);
+  const s = Math.sqrt(target.area / (own.area || 1));
+  return (r) => {
     const o = new Float64Array(r.length);
     for (let i = 0; i < r.length; i += 2) {
-      o[i] = tx + s * (r[i]! - cx);
-      o[i + 1] = ty + s * (r[i + 1]! - cy);
+      o[i] = target.cx + s * (r[i]! - own.cx);
+      o[i + 1] = target.cy + s * (r[i + 1]! - own.cy);
     }
     return o;
-  });
+  };
 }
