@@ -104,7 +104,8 @@ fn an_offset_surface_gives_its_offset() {
     let (quads, x) = cube_sphere(2);
     let d = radial_directors(&x, 0.02);
     let k = 8;
-    let flat = SurfaceModel::new(&quads, &[x.clone()], &[d.clone()], &[quads_to_surface(&quads, &x)], &opts(k)).unwrap();
+    let flat =
+        SurfaceModel::new(&quads, &[x.clone()], &[d.clone()], &[quads_to_surface(&quads, &x)], &opts(k)).unwrap();
     let h = 0.07;
     let offset = flat.surface(&x, &d, &vec![h; flat.n_vertices()]).unwrap();
     let fine = TriSurface::new(offset, flat.triangles().to_vec()).unwrap();
@@ -147,7 +148,8 @@ fn the_rebuilt_mesh_is_closed_and_shares_edge_vertices() {
         .iter()
         .map(|t| {
             let (a, b, c) = (s.vertex(t[0] as usize), s.vertex(t[1] as usize), s.vertex(t[2] as usize));
-            (a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) + a[2] * (b[0] * c[1] - b[1] * c[0]))
+            (a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0])
+                + a[2] * (b[0] * c[1] - b[1] * c[0]))
                 / 6.0
         })
         .sum();
@@ -168,8 +170,14 @@ fn rebuilt_keys_match_their_fine_surfaces() {
         c[2] *= 0.8;
     }
     let k = 16;
-    let m = SurfaceModel::new(&quads, &[x0.clone(), x1.clone()], &[d0.clone(), d1.clone()], &[f0.clone(), f1.clone()], &opts(k))
-        .unwrap();
+    let m = SurfaceModel::new(
+        &quads,
+        &[x0.clone(), x1.clone()],
+        &[d0.clone(), d1.clone()],
+        &[f0.clone(), f1.clone()],
+        &opts(k),
+    )
+    .unwrap();
     // Bound: 1 % of the bounding-box diagonal. One grid cell is about (patch size)/k ≈
     // 0.52/16 ≈ 0.033 across on the unit sphere, ≈ 0.9 % of the diagonal 2√3; the
     // rebuilt vertices lie on the fine surface, so both one-sided distances are chord
@@ -242,7 +250,12 @@ fn named_errors() {
     // Half the sphere only: more than 25 % of the rays miss.
     let half = TriSurface::new(
         sphere.positions.clone(),
-        sphere.triangles.iter().copied().filter(|t| t.iter().all(|&i| sphere.positions[3 * i as usize] > 0.0)).collect(),
+        sphere
+            .triangles
+            .iter()
+            .copied()
+            .filter(|t| t.iter().all(|&i| sphere.positions[3 * i as usize] > 0.0))
+            .collect(),
     )
     .unwrap();
     let e = SurfaceModel::new(&quads, &[x.clone()], &[d.clone()], &[half], &opts(4)).unwrap_err();
@@ -252,8 +265,9 @@ fn named_errors() {
     let n = two.n_vertices() as u32;
     two.positions.extend(sphere.positions.iter().enumerate().map(|(i, c)| if i % 3 == 0 { c + 5.0 } else { *c }));
     two.triangles.extend(sphere.triangles.iter().map(|t| t.map(|i| i + n)));
-    let e = SurfaceModel::new(&quads, &[x.clone(), x.clone()], &[d.clone(), d.clone()], &[sphere.clone(), two], &opts(4))
-        .unwrap_err();
+    let e =
+        SurfaceModel::new(&quads, &[x.clone(), x.clone()], &[d.clone(), d.clone()], &[sphere.clone(), two], &opts(4))
+            .unwrap_err();
     assert!(matches!(e, MorphError::SurfaceNotCovered { key: 1, .. }) && e.to_string().contains("beyond"), "{e}");
     assert_eq!(e.key(), Some(1));
     // Counts, lengths, options, mesh.
@@ -339,11 +353,9 @@ fn ply_header(format: &str, nv: usize, nf: usize) -> String {
 
 #[test]
 fn ply_ascii_and_binary() {
-    let square = TriSurface::new(
-        vec![0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0, 1.0, 0.0, 0.0, 1.0, 0.5],
-        vec![[0, 1, 2], [0, 2, 3]],
-    )
-    .unwrap();
+    let square =
+        TriSurface::new(vec![0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0, 1.0, 0.0, 0.0, 1.0, 0.5], vec![[0, 1, 2], [0, 2, 3]])
+            .unwrap();
     let ascii = ply_header("ascii", 4, 1) + "0 0 0 255\n1 0 0 0\n1 1 0 0\n0 1 0.5 9\n4 0 1 2 3\n0 1\n";
     let s = parse_surface(ascii.as_bytes(), SurfaceFormat::Ply).unwrap();
     assert_eq!(s, square);
@@ -401,11 +413,9 @@ fn gltf_parts(uri: Option<&str>) -> (Vec<u8>, String) {
 
 #[test]
 fn gltf_embedded_and_glb() {
-    let want = TriSurface::new(
-        vec![0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0, 1.0, 0.0, 0.0, 1.0, 0.5],
-        vec![[0, 1, 2], [0, 2, 3]],
-    )
-    .unwrap();
+    let want =
+        TriSurface::new(vec![0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0, 1.0, 0.0, 0.0, 1.0, 0.5], vec![[0, 1, 2], [0, 2, 3]])
+            .unwrap();
     let (buf, _) = gltf_parts(None);
     let uri = format!("data:application/octet-stream;base64,{}", base64_encode(&buf));
     let (_, json) = gltf_parts(Some(&uri));

@@ -143,17 +143,7 @@ impl PatchGrid {
             adj.extend_from_slice(&l);
             adj_start.push(adj.len() as u32);
         }
-        Ok(PatchGrid {
-            resolution: k,
-            n_nodes,
-            nodes,
-            weights,
-            owner,
-            quad_vertices,
-            triangles,
-            adj_start,
-            adj,
-        })
+        Ok(PatchGrid { resolution: k, n_nodes, nodes, weights, owner, quad_vertices, triangles, adj_start, adj })
     }
 
     /// The vertex of sample (ξᵢ, ηⱼ) of quad q.

@@ -89,11 +89,10 @@ pub fn parse_obj(text: &str) -> Result<TriSurface, MorphError> {
                     let tok = it.next().ok_or_else(|| {
                         malformed(f, Some(line_no), None, format!("vertex has {k} coordinates, needs 3"))
                     })?;
-                    *slot = tok
-                        .parse::<f64>()
-                        .ok()
-                        .filter(|v| v.is_finite())
-                        .ok_or_else(|| malformed(f, Some(line_no), None, format!("bad vertex coordinate {tok:?}")))?;
+                    *slot =
+                        tok.parse::<f64>().ok().filter(|v| v.is_finite()).ok_or_else(|| {
+                            malformed(f, Some(line_no), None, format!("bad vertex coordinate {tok:?}"))
+                        })?;
                 }
                 positions.extend_from_slice(&c);
             }
@@ -273,9 +272,11 @@ pub fn parse_ply(bytes: &[u8]) -> Result<TriSurface, MorphError> {
             Some("property") => {
                 let el = elements.last_mut().ok_or_else(|| bad("property before any element".into()))?;
                 let prop = if toks.get(1) == Some(&"list") {
-                    let (Some(c), Some(t), Some(n)) =
-                        (toks.get(2).and_then(|s| Scalar::parse(s)), toks.get(3).and_then(|s| Scalar::parse(s)), toks.get(4))
-                    else {
+                    let (Some(c), Some(t), Some(n)) = (
+                        toks.get(2).and_then(|s| Scalar::parse(s)),
+                        toks.get(3).and_then(|s| Scalar::parse(s)),
+                        toks.get(4),
+                    ) else {
                         return Err(bad(format!("bad list property {line:?}")));
                     };
                     Property { name: n.to_string(), list: Some(c), ty: t }
@@ -336,7 +337,8 @@ pub fn parse_ply(bytes: &[u8]) -> Result<TriSurface, MorphError> {
                         return Err(malformed(f, line, None, "unexpected end of data"));
                     };
                     *at += 1;
-                    let v: f64 = tok.parse().map_err(|_| malformed(f, Some(line), None, format!("bad number {tok:?}")))?;
+                    let v: f64 =
+                        tok.parse().map_err(|_| malformed(f, Some(line), None, format!("bad number {tok:?}")))?;
                     if !v.is_finite() || (!matches!(ty, Scalar::F32 | Scalar::F64) && v.fract() != 0.0) {
                         return Err(malformed(f, Some(line), None, format!("bad value {tok:?}")));
                     }
@@ -361,8 +363,8 @@ pub fn parse_ply(bytes: &[u8]) -> Result<TriSurface, MorphError> {
         }
     }
     let mut body = if format == "ascii" {
-        let text =
-            std::str::from_utf8(&bytes[pos..]).map_err(|_| malformed(f, Some(line_no + 1), None, "body is not text"))?;
+        let text = std::str::from_utf8(&bytes[pos..])
+            .map_err(|_| malformed(f, Some(line_no + 1), None, "body is not text"))?;
         let toks = text
             .lines()
             .enumerate()
@@ -461,7 +463,8 @@ pub fn parse_glb(bytes: &[u8]) -> Result<TriSurface, MorphError> {
     while at + 8 <= total {
         let len = u32_at(at)? as usize;
         let ty = u32_at(at + 4)?;
-        let data = bytes.get(at + 8..at + 8 + len).ok_or_else(|| malformed(f, None, Some(at), "chunk runs past the end"))?;
+        let data =
+            bytes.get(at + 8..at + 8 + len).ok_or_else(|| malformed(f, None, Some(at), "chunk runs past the end"))?;
         match ty {
             0x4E4F_534A if json.is_none() => json = Some(data),
             0x004E_4942 if bin.is_none() => bin = Some(data),
@@ -600,7 +603,8 @@ fn gltf_from_json(json: &[u8], bin: Option<&[u8]>, f: SurfaceFormat) -> Result<T
         if let Some(&i) = idx.iter().find(|&&i| i >= n) {
             return Err(bad(format!("primitive {pi}: index {i} is out of range ({n} vertices)")));
         }
-        triangles.extend(idx.chunks_exact(3).map(|t| [(base + t[0]) as u32, (base + t[1]) as u32, (base + t[2]) as u32]));
+        triangles
+            .extend(idx.chunks_exact(3).map(|t| [(base + t[0]) as u32, (base + t[1]) as u32, (base + t[2]) as u32]));
     }
     TriSurface::new(positions, triangles)
 }

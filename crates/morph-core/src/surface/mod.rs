@@ -34,7 +34,7 @@
 //! fine surface, positive on the director side:
 //!
 //! - **Reach.** Only crossings with |s| ≤ `reach`·h count, h the size of the vertex's
-//!   owner patch (the mean of its four edge lengths in that key), default `reach` = 0.75.
+//!   owner patch (the mean of its four edge lengths in that key), default `reach` = 1.
 //! - **Which crossing.** The nearest, smallest |s| (on a tie the positive one). Where the
 //!   line crosses the surface more than once within reach (a fold, a thin part such as an
 //!   ear with both sides in reach, an overhang) only that nearest layer is kept; such
@@ -104,7 +104,8 @@ impl TriSurface {
                 triangles.len()
             )));
         }
-        let bad = |m: String| MorphError::MalformedSurface { format: "surface".into(), line: None, byte: None, message: m };
+        let bad =
+            |m: String| MorphError::MalformedSurface { format: "surface".into(), line: None, byte: None, message: m };
         if let Some(i) = positions.iter().position(|v| !v.is_finite()) {
             return Err(bad(format!("vertex {} has a non-finite coordinate", i / 3)));
         }
@@ -127,7 +128,8 @@ impl TriSurface {
 
     /// `[min x, min y, min z, max x, max y, max z]`.
     pub fn bbox(&self) -> [f64; 6] {
-        let mut b = [f64::INFINITY, f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY];
+        let mut b =
+            [f64::INFINITY, f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY];
         for p in self.positions.chunks_exact(3) {
             for k in 0..3 {
                 b[k] = b[k].min(p[k]);
@@ -178,7 +180,7 @@ pub fn hausdorff(a: &TriSurface, b: &TriSurface) -> f64 {
 pub struct SurfaceOptions {
     /// Intervals per patch edge k (1..=[`MAX_SURFACE_RESOLUTION`]); default 16.
     pub resolution: usize,
-    /// Search bound as a fraction of the patch size (> 0); default 0.75.
+    /// Search bound as a fraction of the patch size (> 0); default 1.
     pub reach: f64,
     /// Largest fraction of grid vertices that may miss (0..=1); default 0.25.
     pub max_miss_fraction: f64,
@@ -188,7 +190,7 @@ pub struct SurfaceOptions {
 
 impl Default for SurfaceOptions {
     fn default() -> Self {
-        SurfaceOptions { resolution: 16, reach: 0.75, max_miss_fraction: 0.25, max_uncovered_fraction: 0.02 }
+        SurfaceOptions { resolution: 16, reach: 1.0, max_miss_fraction: 0.25, max_uncovered_fraction: 0.02 }
     }
 }
 

@@ -1,0 +1,253 @@
+//! The wasm-bindgen API of [`crate::surface`]: fine surfaces read from OBJ, PLY or glTF
+//! bytes, and 3D elevation maps over a shell mesh's patches, rebuilt per frame. Typed
+//! arrays in and out; errors are JS `Error`s with `code` (and `key`, `quad`, `node`,
+//! `line`, `byte` where known), as in [`crate::wasm`].
+
+use crate::error::MorphError;
+use crate::shell::default_directors;
+use crate::surface::{self, SurfaceFormat, SurfaceModel, SurfaceOptions, TriSurface};
+use crate::wasm::js_error;
+use js_sys::{Float64Array, Uint32Array, Uint8Array};
+use wasm_bindgen::prelude::*;
+
+fn surface_error(e: &MorphError) -> JsValue {
+    let err = js_error(e);
+    if let MorphError::MalformedSurface { line, byte, .. } = e {
+        if let Some(l) = line {
+            let _ = js_sys::Reflect::set(&err, &JsValue::from_str("line"), &JsValue::from(*l as u32));
+        }
+        if let Some(b) = byte {
+            let _ = js_sys::Reflect::set(&err, &JsValue::from_str("byte"), &JsValue::from(*b as u32));
+        }
+    }
+    err
+}
+
+/// A triangle surface: `positions()` (x, y, z per vertex) and `triangles()` (three
+/// vertex indices per triangle).
+#[wasm_bindgen(js_name = TriSurface)]
+pub struct JsTriSurface {
+    inner: TriSurface,
+}
+
+#[wasm_bindgen(js_class = TriSurface)]
+impl JsTriSurface {
+    pub fn positions(&self) -> Float64Array {
+        Float64Array::from(&self.inner.positions[..])
+    }
+    pub fn triangles(&self) -> Uint32Array {
+        let flat: Vec<u32> = self.inner.triangles.iter().flatten().copied().collect();
+        Uint32Array::from(&flat[..])
+    }
+    #[wasm_bindgen(getter, js_name = nVertices)]
+    pub fn n_vertices(&self) -> u32 {
+        self.inner.n_vertices() as u32
+    }
+    #[wasm_bindgen(getter, js_name = nTriangles)]
+    pub fn n_triangles(&self) -> u32 {
+        self.inner.triangles.len() as u32
+    }
+}
+
+/// Read a surface from file bytes; `format` is `"obj"`, `"ply"`, `"gltf"` (JSON with
+/// embedded base64 buffers) or `"glb"`. Throws `malformed-surface` (with `line` or
+/// `byte`), `unsupported-surface`, `empty-surface`, `too-large`.
+#[wasm_bindgen(js_name = parseSurface)]
+pub fn parse_surface(bytes: &Uint8Array, format: &str) -> Result<JsTriSurface, JsValue> {
+    let run = || -> Result<TriSurface, MorphError> {
+        let f = SurfaceFormat::from_name(format)?;
+        surface::parse_surface(&bytes.to_vec(), f)
+    };
+    run().map(|inner| JsTriSurface { inner }).map_err(|e| surface_error(&e))
+}
+
+/// A shell mesh, its keys and one elevation map per key (see [`SurfaceModel`]).
+#[wasm_bindgen]
+pub struct SurfaceDetail {
+    model: SurfaceModel,
+}
+
+fn split(flat: &[f64], n_keys: usize, what: &str) -> Result<Vec<Vec<f64>>, MorphError> {
+    if n_keys == 0 {
+        return Err(MorphError::TooFewKeys(0));
+    }
+    if !flat.len().is_multiple_of(3 * n_keys) {
+        let expected = flat.len() / (3 * n_keys) * 3 * n_keys;
+        return Err(MorphError::LengthMismatch { what: what.into(), expected, found: flat.len() });
+    }
+    let per = flat.len() / n_keys;
+    Ok((0..n_keys).map(|k| flat[k * per..(k + 1) * per].to_vec()).collect())
+}
+
+/// Build the elevation maps.
+///
+/// - `quads`: four node indices per quad (counter-clockwise seen from the director side).
+/// - `key_positions`, `key_directors`: `n_keys × n_nodes × 3`, key after key. An empty
+///   `key_directors` means the default directors (unit nodal normals of the quads; only
+///   their direction matters here).
+/// - The fine surfaces of all keys back to back: `surface_positions` (x, y, z),
+///   `surface_vertex_counts` (vertices per key), `surface_triangles` (three indices per
+///   triangle, counted from the key's first vertex), `surface_triangle_counts`
+///   (triangles per key).
+/// - `resolution`: intervals per patch edge k (1..=256); the rebuilt surface has
+///   (k + 1)² samples per quad, shared edges and corners merged.
+///
+/// Throws the named errors of [`SurfaceModel::new`] (`surface-not-covered` with `key`,
+/// `key-count-mismatch`, `length-mismatch`, `index-out-of-range`, …).
+#[wasm_bindgen(js_name = buildSurfaceDetail)]
+#[allow(clippy::too_many_arguments)]
+pub fn build_surface_detail(
+    quads: &Uint32Array,
+    key_positions: &Float64Array,
+    key_directors: &Float64Array,
+    n_keys: u32,
+    surface_positions: &Float64Array,
+    surface_vertex_counts: &Uint32Array,
+    surface_triangles: &Uint32Array,
+    surface_triangle_counts: &Uint32Array,
+    resolution: u32,
+) -> Result<SurfaceDetail, JsValue> {
+    let run = || -> Result<SurfaceDetail, MorphError> {
+        let q = quads.to_vec();
+        if !q.len().is_multiple_of(4) {
+            return Err(MorphError::LengthMismatch { what: "quads".into(), expected: q.len() / 4 * 4, found: q.len() });
+        }
+        let quads: Vec<[usize; 4]> =
+            q.chunks(4).map(|c| [c[0] as usize, c[1] as usize, c[2] as usize, c[3] as usize]).collect();
+        let n_keys = n_keys as usize;
+        let positions = split(&key_positions.to_vec(), n_keys, "keyPositions")?;
+        let dflat = key_directors.to_vec();
+        let directors = if dflat.is_empty() {
+            positions.iter().map(|x| default_directors(&quads, x, 1.0)).collect()
+        } else {
+            let d = split(&dflat, n_keys, "keyDirectors")?;
+            if d[0].len() != positions[0].len() {
+                return Err(MorphError::LengthMismatch {
+                    what: "keyDirectors".into(),
+                    expected: positions[0].len() * n_keys,
+                    found: dflat.len(),
+                });
+            }
+            d
+        };
+        let vcounts = surface_vertex_counts.to_vec();
+        let tcounts = surface_triangle_counts.to_vec();
+        for (what, n) in [("surfaceVertexCounts", vcounts.len()), ("surfaceTriangleCounts", tcounts.len())] {
+            if n != n_keys {
+                return Err(MorphError::KeyCountMismatch { what: what.into(), expected: n_keys, found: n });
+            }
+        }
+        let sp = surface_positions.to_vec();
+        let st = surface_triangles.to_vec();
+        let nv: usize = vcounts.iter().map(|&c| c as usize).sum();
+        let nt: usize = tcounts.iter().map(|&c| c as usize).sum();
+        if sp.len() != 3 * nv {
+            return Err(MorphError::LengthMismatch {
+                what: "surfacePositions".into(),
+                expected: 3 * nv,
+                found: sp.len(),
+            });
+        }
+        if st.len() != 3 * nt {
+            return Err(MorphError::LengthMismatch {
+                what: "surfaceTriangles".into(),
+                expected: 3 * nt,
+                found: st.len(),
+            });
+        }
+        let (mut v0, mut t0) = (0usize, 0usize);
+        let mut surfaces = Vec::with_capacity(n_keys);
+        for k in 0..n_keys {
+            let (nv, nt) = (vcounts[k] as usize, tcounts[k] as usize);
+            let tris = st[3 * t0..3 * (t0 + nt)].chunks_exact(3).map(|t| [t[0], t[1], t[2]]).collect();
+            let s = TriSurface::new(sp[3 * v0..3 * (v0 + nv)].to_vec(), tris).map_err(|e| match e {
+                MorphError::EmptySurface { .. } => MorphError::EmptySurface { key: Some(k) },
+                MorphError::MalformedSurface { format, line, byte, message } => {
+                    MorphError::MalformedSurface { format, line, byte, message: format!("key {k}: {message}") }
+                }
+                e => e,
+            })?;
+            surfaces.push(s);
+            v0 += nv;
+            t0 += nt;
+        }
+        let opts = SurfaceOptions { resolution: resolution as usize, ..SurfaceOptions::default() };
+        Ok(SurfaceDetail { model: SurfaceModel::new(&quads, &positions, &directors, &surfaces, &opts)? })
+    };
+    run().map_err(|e| surface_error(&e))
+}
+
+#[wasm_bindgen]
+impl SurfaceDetail {
+    /// The rebuilt surface's triangles, three vertex indices each; the same for every
+    /// frame (two per grid cell, counter-clockwise like the quads).
+    pub fn triangles(&self) -> Uint32Array {
+        let flat: Vec<u32> = self.model.triangles().iter().flatten().copied().collect();
+        Uint32Array::from(&flat[..])
+    }
+
+    /// The rebuilt vertex positions (x, y, z per vertex, `nVertices` of them) of a
+    /// configuration (`positions`, `directors`: n_nodes × 3; an empty `directors` means
+    /// the default directors) with the elevations blended in key segment `segment` at
+    /// `t` ∈ [0, 1] (frame f of a path with `steps` frames per segment: segment
+    /// ⌊f/steps⌋, t = (f mod steps)/steps; the last frame is segment K − 2 at t = 1).
+    #[wasm_bindgen(js_name = surfaceAt)]
+    pub fn surface_at(
+        &self,
+        positions: &Float64Array,
+        directors: &Float64Array,
+        segment: u32,
+        t: f64,
+    ) -> Result<Float64Array, JsValue> {
+        let x = positions.to_vec();
+        let mut d = directors.to_vec();
+        if d.is_empty() && x.len() == 3 * self.model.n_nodes() {
+            d = default_directors(self.model.quads(), &x, 1.0);
+        }
+        self.model
+            .surface_at(&x, &d, segment as usize, t)
+            .map(|v| Float64Array::from(&v[..]))
+            .map_err(|e| surface_error(&e))
+    }
+
+    /// 1 for every vertex of key `k`'s map whose ray missed (value filled from neighbours).
+    #[wasm_bindgen(js_name = keyMissed)]
+    pub fn key_missed(&self, k: u32) -> Result<Uint8Array, JsValue> {
+        let m = self.map(k)?;
+        let v: Vec<u8> = m.missed.iter().map(|&b| b as u8).collect();
+        Ok(Uint8Array::from(&v[..]))
+    }
+
+    /// Key `k`'s elevations, one per vertex.
+    #[wasm_bindgen(js_name = keyElevations)]
+    pub fn key_elevations(&self, k: u32) -> Result<Float64Array, JsValue> {
+        Ok(Float64Array::from(&self.map(k)?.values[..]))
+    }
+
+    #[wasm_bindgen(getter)]
+    pub fn resolution(&self) -> u32 {
+        self.model.options().resolution as u32
+    }
+    #[wasm_bindgen(getter, js_name = nVertices)]
+    pub fn n_vertices(&self) -> u32 {
+        self.model.n_vertices() as u32
+    }
+    #[wasm_bindgen(getter, js_name = nTriangles)]
+    pub fn n_triangles(&self) -> u32 {
+        self.model.triangles().len() as u32
+    }
+    #[wasm_bindgen(getter, js_name = nKeys)]
+    pub fn n_keys(&self) -> u32 {
+        self.model.n_keys() as u32
+    }
+}
+
+impl SurfaceDetail {
+    fn map(&self, k: u32) -> Result<&surface::SurfaceElevation, JsValue> {
+        if k as usize >= self.model.n_keys() {
+            let e = MorphError::BadOption(format!("key {k} is out of range (there are {})", self.model.n_keys()));
+            return Err(surface_error(&e));
+        }
+        Ok(self.model.elevation_map(k as usize))
+    }
+}
