@@ -3,6 +3,7 @@
 //! fewer steps (they need minutes at 65 frames); a scaling sweep over refined bars (14, 56,
 //! 224 quads) and frame counts (17…257) with a fitted exponent of time against quads × frames.
 //! (The 896-quad bar is left out: the direct factorisation's fill makes it take minutes.)
+//! The 3D shell demos (`web/demos/3d/vase.json`, `heads.json`) are solved the same way.
 //! `cargo bench -- --quick` runs one repetition of everything.
 
 use morph_core::path::{solve, Solution, SolveOptions};
@@ -52,6 +53,32 @@ fn main() {
             s.energy
         );
     }
+    println!("\n## 3D shells (the paper's Eq. 10–11), Newton ladder to 64 steps\n");
+    println!("| demo | quads | frames | unknowns | total ms | per level: steps/iterations/factorisations/ms | U |");
+    println!("|---|---|---|---|---|---|---|");
+    for name in ["vase", "heads"] {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("../../web/demos/3d/{name}.json"));
+        let Ok(text) = std::fs::read_to_string(&path) else {
+            println!("| {name} | (missing {}) |", path.display());
+            continue;
+        };
+        let p = Problem::from_json(&text).unwrap();
+        let (ms, s) = time(&p, &SolveOptions::default(), reps.min(3));
+        let levels: Vec<String> = s
+            .report
+            .levels
+            .iter()
+            .map(|l| format!("{}/{}/{}/{:.0}", l.steps, l.iterations, l.factorizations, l.time_ms))
+            .collect();
+        let unknowns = p.mesh.node_dofs() * p.mesh.n_nodes * (s.path.n_frames - 2);
+        println!(
+            "| {name} | {} | {} | {unknowns} | {ms:.0} | {} | {:.6e} |",
+            p.mesh.quads.len(),
+            s.path.n_frames,
+            levels.join(" "),
+            s.energy
+        );
+    }
     println!("\n## The paper's methods (first-order), same ladder, fewer steps\n");
     println!("| case | steps | method | iterations | ms | U | stop (last level) |");
     println!("|---|---|---|---|---|---|---|");
@@ -88,7 +115,7 @@ fn main() {
         let opts = SolveOptions { steps: Some(steps), ..Default::default() };
         let (ms, s) = time(p, &opts, if p.mesh.quads.len() > 500 { 1 } else { reps.min(3) });
         let work = (p.mesh.quads.len() * s.path.n_frames) as f64;
-        let unknowns = 2 * p.mesh.n_nodes * (s.path.n_frames - 2);
+        let unknowns = p.mesh.node_dofs() * p.mesh.n_nodes * (s.path.n_frames - 2);
         println!("| {} | {} | {unknowns} | {ms:.1} | {:.2e} |", p.mesh.quads.len(), s.path.n_frames, ms / work);
         samples.push((work.ln(), ms.ln()));
     }

@@ -5,7 +5,8 @@
 //! analysis done once per level). μ starts at 0 and grows ×10 while the factorisation finds
 //! H + μI not positive definite (the path energy is not convex far from the optimum);
 //! it shrinks ×10 after each accepted step. Convergence: the Newton decrement
-//! λ² = −∇Uᵀp ≤ `rtol`·U (or ≤ `atol`).
+//! λ² = −∇Uᵀp ≤ `rtol`·U (or ≤ `atol`), or a full undamped step taken from
+//! λ² ≤ 0.1·√rtol·U (quadratic convergence then puts the next decrement below the test).
 
 use super::objective::{backtrack, dot, norm, Objective};
 use super::{IterInfo, LevelOutcome, StopReason};
@@ -161,8 +162,20 @@ pub fn minimize(
                 });
             }
             match backtrack(obj, &x, e, &p, slope, 1.0, &mut x_new) {
-                Some((alpha, _)) => {
+                Some((alpha, e_new)) => {
                     std::mem::swap(&mut x, &mut x_new);
+                    // An undamped full step from a decrement below √rtol·U lands, with
+                    // Newton's quadratic convergence, at a decrement of order rtol·U or
+                    // less: stop without factoring once more to confirm it.
+                    if alpha == 1.0 && mu_reg == 0.0 && decrement <= s.rtol.sqrt() * 1e-1 * e.abs() {
+                        let gn = obj.gradient(&x, &mut g).map(|_| norm(&g)).unwrap_or(f64::NAN);
+                        return Some(LevelOutcome {
+                            iterations: it + 1,
+                            energy: e_new,
+                            gradient_norm: gn,
+                            stop: StopReason::Converged,
+                        });
+                    }
                     // A full step trusts the model more, a shortened one less.
                     mu_reg = if alpha == 1.0 { mu_reg / 10.0 } else { mu_reg * 10.0 };
                     if mu_reg < MU_MIN {
