@@ -4,7 +4,7 @@
 // files, and the image morph's scrub rate.
 import { readFileSync, writeFileSync } from 'node:fs';
 import { expect, test, type Page } from '@playwright/test';
-import { ARTIFACTS, expectNoProblems, openApp, seek, solved, watchProblems } from './helpers';
+import { ARTIFACTS, expectNoProblems, openApp, pixelAt, seek, solved, watchProblems } from './helpers';
 
 const demoFile = (name: string) => readFileSync(new URL(`../web/demos/${name}`, import.meta.url), 'utf8');
 const FIGURE_A = demoFile('figure-a.svg');
@@ -187,6 +187,45 @@ test('two SVG outlines imported per key: the last frame’s drawn silhouette mat
   const atA = await overlap(page, FIGURE_A);
   await seek(page, 32);
   await page.screenshot({ path: `${ARTIFACTS}/detail-import-mid.png` });
+  // Images per key through the file inputs: solid red on A, solid blue on B; half way the
+  // image morph dissolves them (the flat fill gives way to the images).
+  const png = async (colour: string) =>
+    Buffer.from(
+      await page.evaluate((colour) => {
+        const c = document.createElement('canvas');
+        c.width = c.height = 64;
+        const g = c.getContext('2d')!;
+        g.fillStyle = colour;
+        g.fillRect(0, 0, 64, 64);
+        return c.toDataURL('image/png').split(',')[1]!;
+      }, colour),
+      'base64',
+    );
+  await page.locator('#detail-image').setChecked(true);
+  await page.setInputFiles('#detail-image-0', { name: 'red.png', mimeType: 'image/png', buffer: await png('#ff0000') });
+  await page.setInputFiles('#detail-image-1', { name: 'blue.png', mimeType: 'image/png', buffer: await png('#0000ff') });
+  await page.waitForFunction(() => window.__detail.grid !== null, null, { timeout: 20_000 });
+  await expect(page.locator('.detail-key').nth(1)).toContainText('blue.png');
+  const centre = async () => {
+    const [x, y] = await page.evaluate(() => {
+      const r = window.__morph.result!;
+      const o = window.__morph.frame * r.nNodes * 2;
+      return window.__morph.pageXY((r.frames[o + 4]! + r.frames[o + 24]!) / 2, (r.frames[o + 5]! + r.frames[o + 25]!) / 2);
+    });
+    return pixelAt(page, x, y);
+  };
+  await seek(page, 0);
+  const c0 = await centre();
+  await seek(page, 32);
+  const c32 = await centre();
+  await seek(page, 64);
+  const c64 = await centre();
+  expect(c0[0]).toBeGreaterThan(200);
+  expect(c0[2]).toBeLessThan(60);
+  expect(c64[2]).toBeGreaterThan(200);
+  expect(c64[0]).toBeLessThan(60);
+  expect(Math.abs(c32[0] - c32[2])).toBeLessThan(40);
+  expect(c32[0]).toBeGreaterThan(90);
   writeFileSync(`${ARTIFACTS}/detail-overlap.json`, JSON.stringify({ lastFrameVsB: atB, lastFrameVsA: againstA, firstFrameVsA: atA }, null, 2));
   expect(atB.target).toBeGreaterThan(20_000);
   expect(atB.iou).toBeGreaterThanOrEqual(0.95);

@@ -17,7 +17,7 @@ export interface DetailDemoSpec {
 }
 
 /** A canvas over `rect` (longest side `px` pixels) with a world-coordinate transform (y up). */
-function canvasFor(rect: Box, px = 768): { c: HTMLCanvasElement; g: CanvasRenderingContext2D; s: number } {
+function canvasFor(rect: Box, px = 640): { c: HTMLCanvasElement; g: CanvasRenderingContext2D; s: number } {
   const w = rect.maxX - rect.minX;
   const h = rect.maxY - rect.minY;
   const s = px / Math.max(w, h);

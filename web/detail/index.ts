@@ -44,6 +44,8 @@ function el<K extends keyof HTMLElementTagNameMap>(tag: K, props: Record<string,
   return e;
 }
 
+/** Elevation samples per boundary edge for imported outlines (fingers need ~30). */
+const DEFAULT_RESOLUTION = 32;
 /** Image-morph grid cells along the longer side of key 0's shape (the boundary ribbon gives the edge; inside, ~5 cells an element follow the bilinear map). */
 const GRID_CELLS = 72;
 
@@ -69,7 +71,7 @@ export class DetailController {
   private problem: Problem | null = null;
   private detail: Detail | null = null;
   private builtFor = '';
-  private resolution = 16;
+  private resolution = DEFAULT_RESOLUTION;
   private placement: 'drawn' | 'fit' = 'drawn';
   private paint: DetailDemoSpec['paint'] | null = null;
   private gridTimer: ReturnType<typeof setTimeout> | null = null;
@@ -226,9 +228,9 @@ export class DetailController {
     this.paint = spec?.paint ?? null;
     this.setDetail(null);
     this.setStatus('');
+    this.resolution = spec?.resolution ?? DEFAULT_RESOLUTION;
+    (this.host.querySelector('#detail-res') as HTMLSelectElement).value = String(this.resolution);
     if (!spec) return this.renderKeys();
-    this.resolution = spec.resolution;
-    (this.host.querySelector('#detail-res') as HTMLSelectElement).value = String(spec.resolution);
     const c = await this.loadCore();
     spec.outlines.forEach((o, k) => {
       if (k < this.slots.length) this.setOutline(c, k, o.name, o.text);
@@ -301,6 +303,7 @@ export class DetailController {
     if (!d) {
       this.builtFor = '';
       this.layer.image.clear();
+      this.view.fitExtra = null;
     }
     const p = this.problem;
     this.layer.setDetail(d, p ? new Uint32Array(p.quads.flat()) : new Uint32Array(), p?.keys.length ?? 0);
