@@ -1,4 +1,5 @@
 //! Fine surfaces (OBJ, PLY, glTF readers) and 3D elevation maps over shell patches.
+#![allow(clippy::cloned_ref_to_slice_refs)] // one-key models read best as `&[x.clone()]`
 
 use morph_core::shell::default_directors;
 use morph_core::surface::shapes::{cube_grid, cube_sphere, quads_to_surface};

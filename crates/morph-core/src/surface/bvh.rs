@@ -204,12 +204,12 @@ fn slab(n: &Node, o: [f64; 3], d: [f64; 3], s_min: f64, s_max: f64) -> bool {
 }
 
 fn box_dist2(n: &Node, p: [f64; 3]) -> f64 {
-    let mut d2 = 0.0;
-    for k in 0..3 {
-        let e = (n.lo[k] - p[k]).max(0.0).max(p[k] - n.hi[k]);
-        d2 += e * e;
-    }
-    d2
+    (0..3)
+        .map(|k| {
+            let e = (n.lo[k] - p[k]).max(0.0).max(p[k] - n.hi[k]);
+            e * e
+        })
+        .sum()
 }
 
 /// Möller–Trumbore: the line parameter of the crossing with triangle `t`, if any
@@ -220,13 +220,13 @@ fn intersect(t: &[[f64; 3]; 3], o: [f64; 3], d: [f64; 3]) -> Option<f64> {
     let pv = cross(d, e2);
     let det = dot(e1, pv);
     let scale = dot(e1, e1).sqrt() * dot(e2, e2).sqrt() * dot(d, d).sqrt();
-    if !(det.abs() > 1e-14 * scale) {
+    if det.abs() <= 1e-14 * scale || det.is_nan() {
         return None;
     }
     let inv = 1.0 / det;
     let tv = sub(o, t[0]);
     let u = dot(tv, pv) * inv;
-    if u < -BARY_EPS || u > 1.0 + BARY_EPS {
+    if !(-BARY_EPS..=1.0 + BARY_EPS).contains(&u) {
         return None;
     }
     let qv = cross(tv, e1);

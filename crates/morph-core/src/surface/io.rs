@@ -597,7 +597,7 @@ fn gltf_from_json(json: &[u8], bin: Option<&[u8]>, f: SurfaceFormat) -> Result<T
             Some(ia) => read(ia, "SCALAR")?.0.into_iter().map(|v| v as usize).collect(),
             None => (0..n).collect(),
         };
-        if idx.len() % 3 != 0 {
+        if !idx.len().is_multiple_of(3) {
             return Err(bad(format!("primitive {pi}: {} indices, not a multiple of 3", idx.len())));
         }
         if let Some(&i) = idx.iter().find(|&&i| i >= n) {
