@@ -81,6 +81,7 @@ export class DetailController {
   private buildNote = '';
   private imageNote = '';
   private readonly keysHost: HTMLElement;
+  private readonly opts = el('div', { className: 'detail-opts' });
   private readonly status: HTMLElement;
   readonly debug: DetailDebug;
   /** Errors worth a banner (import and build failures). */
@@ -145,10 +146,13 @@ export class DetailController {
           'Per key, an outline (SVG) and optionally an image. The outline is stored as elevations along the mesh boundary; every frame draws its solved mesh plus the elevations blended between its keys.',
       }),
       this.keysHost,
+      this.opts,
+      this.status,
+    );
+    this.opts.append(
       el('label', { className: 'row', title: 'As drawn: SVG user units are mesh units (y flipped). Fit: the outline is scaled and moved to the key mesh’s area and centre.' }, 'Placement', place),
       el('label', { className: 'row', title: 'Elevation samples per boundary edge (the same on every key)' }, 'Samples per edge', res),
       el('div', { className: 'detail-show' }, check('detail-outline', 'Outline', 'outline'), check('detail-fill', 'Filled shape', 'fill'), check('detail-image', 'Image morph', 'image'), check('detail-mesh', 'Mesh', 'mesh')),
-      this.status,
       clear,
     );
     this.renderKeys();
@@ -186,6 +190,8 @@ export class DetailController {
       );
     });
     this.keysHost.replaceChildren(...rows);
+    // The options once there is something to show.
+    this.opts.hidden = !this.slots.some((s) => s.source);
     this.debug.active = this.detail !== null;
     document.body.dataset.detail = this.detail ? 'on' : 'off';
   }
