@@ -144,3 +144,56 @@ fn detail_outlines_from_svg_rebuild_and_correspond() {
     assert_eq!(code(&err), "outline-not-covered");
     assert_eq!(Reflect::get(&err, &JsValue::from_str("key")).unwrap().as_f64(), Some(0.0));
 }
+
+/// A 2×2 shell strip bent into an arc: a small 3D problem file.
+fn arc_problem() -> String {
+    let mut k0 = Vec::new();
+    let mut k1 = Vec::new();
+    for r in 0..3 {
+        for c in 0..3 {
+            let (x, y) = (c as f64, r as f64);
+            k0.push(format!("[{x},{y},0]"));
+            let a = 0.6 * (x - 1.0);
+            k1.push(format!("[{},{y},{}]", 1.0 + a.sin() / 0.6, (a.cos() - 1.0) / 0.6));
+        }
+    }
+    let id = |r: usize, c: usize| r * 3 + c;
+    let quads: Vec<String> = (0..2)
+        .flat_map(|r| {
+            (0..2).map(move |c| format!("[{},{},{},{}]", id(r, c), id(r, c + 1), id(r + 1, c + 1), id(r + 1, c)))
+        })
+        .collect();
+    format!(
+        r#"{{"format":"actual-morph/problem","version":1,"dim":3,"quads":[{}],"keys":[[{}],[{}]],"thickness":0.1,"steps":8}}"#,
+        quads.join(","),
+        k0.join(","),
+        k1.join(",")
+    )
+}
+
+#[wasm_bindgen_test]
+fn solves_a_3d_shell_problem_file() {
+    use morph_core::wasm::{baseline_problem_text, default_directors, solve_problem_text};
+    let text = arc_problem();
+    let res = solve_problem_text(&text, "", None).unwrap();
+    assert_eq!(res.dim(), 3);
+    assert_eq!(res.n_frames(), 9);
+    assert_eq!(res.frames().length(), 9 * 9 * 3);
+    assert_eq!(res.directors().length(), 9 * 9 * 3);
+    assert_eq!(res.inverted().to_vec().iter().map(|&v| v as u32).sum::<u32>(), 0);
+    let lin = baseline_problem_text(&text, "", "linear").unwrap();
+    assert!(res.energy() > 0.0 && res.energy() < lin.energy());
+    // Key 0's directors are the default ones: normals × thickness / 2.
+    let d = res.directors().to_vec();
+    assert!(d[..27].chunks(3).all(|v| v[0].abs() < 1e-12 && v[1].abs() < 1e-12 && (v[2] - 0.05).abs() < 1e-12));
+    let pos: Vec<f64> = res.frames().to_vec()[..27].to_vec();
+    let quads: Vec<u32> = vec![0, 1, 4, 3, 1, 2, 5, 4, 3, 4, 7, 6, 4, 5, 8, 7];
+    let dd = default_directors(&Uint32Array::from(&quads[..]), &Float64Array::from(&pos[..]), 0.05).to_vec();
+    assert!(dd.iter().zip(&d[..27]).all(|(a, b)| (a - b).abs() < 1e-12));
+    let path: serde_json::Value = serde_json::from_str(&res.path_json()).unwrap();
+    assert_eq!(path["dim"], 3);
+    assert_eq!(path["directors"].as_array().unwrap().len(), 9);
+    // A 2D-only option is a named error.
+    let err = solve_problem_text(&text, r#"{"init":"arap"}"#, None).err().unwrap();
+    assert_eq!(Reflect::get(&err, &JsValue::from_str("code")).unwrap().as_string().unwrap(), "bad-option");
+}
