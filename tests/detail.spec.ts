@@ -235,6 +235,39 @@ test('two SVG outlines imported per key: the last frame’s drawn silhouette mat
   expectNoProblems(problems.filter((p) => !p.includes('GPU stall')));
 });
 
+test('SVG import: basic shapes, composed transforms, y flipped; hidden and <defs> content skipped', async ({ page }) => {
+  await page.goto('/');
+  const svg = `<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 -10 20 10">
+    <defs><rect id="unused" width="100" height="100"/></defs>
+    <g transform="translate(10 0)"><rect transform="rotate(90)" x="0" y="0" width="2" height="1"/></g>
+    <g transform="matrix(2 0 0 1 0 0)"><g transform="translate(1 1)"><polygon points="0,0 1,0 0,1"/></g></g>
+    <circle cx="5" cy="5" r="1" transform="scale(1 2)"/>
+    <rect x="0" y="0" width="4" height="2" rx="1" transform="translate(0 -8)"/>
+    <path d="M0 0h50v50z" display="none"/>
+    <line x1="0" y1="0" x2="1" y2="1"/>
+  </svg>`;
+  const r = await page.evaluate(async (svg) => window.__detail.parseSvg(svg), svg);
+  if (!('rings' in r)) throw new Error(`import failed: ${r.message}`);
+  expect(r.rings).toHaveLength(4);
+  const box = (ring: number[]) => {
+    const xs = ring.filter((_, i) => i % 2 === 0);
+    const ys = ring.filter((_, i) => i % 2 === 1);
+    return [Math.min(...xs), Math.min(...ys), Math.max(...xs), Math.max(...ys)].map((v) => Math.round(v * 1000) / 1000 + 0); // + 0: no −0
+  };
+  // rect 2×1 rotated by 90° about the origin, moved by (10, 0), y flipped.
+  expect(r.rings[0]).toHaveLength(8);
+  expect(box(r.rings[0]!)).toEqual([9, -2, 10, 0]);
+  // Triangle (0,0) (1,0) (0,1) moved by (1,1) then x doubled: (2,1) (4,1) (2,2) → y flipped.
+  expect(box(r.rings[1]!)).toEqual([2, -2, 4, -1]);
+  // Circle at (5, 5) r 1, y scaled by 2: an ellipse around (5, 10) → (5, −10).
+  // (Flattened to the importer's chord tolerance, 0.004 in world units, scaled by the transform.)
+  box(r.rings[2]!).forEach((v, i) => expect(Math.abs(v - [4, -12, 6, -8][i]!)).toBeLessThan(0.02));
+  // Rounded rect 4×2 at (0, −8): y from 8 down to 6 after the flip.
+  box(r.rings[3]!).forEach((v, i) => expect(Math.abs(v - [0, 6, 4, 8][i]!)).toBeLessThan(0.01));
+  expect(r.warnings.join(' ')).toContain('<line> encloses no area');
+  expect(r.viewBox).toEqual({ minX: 0, maxX: 20, minY: 0, maxY: 10 });
+});
+
 test('bad SVG files get named, specific errors; the coarse drawing stays', async ({ page }) => {
   await openApp(page);
   await page.click('[data-demo=gymnast-ab]');

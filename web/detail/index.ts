@@ -29,6 +29,8 @@ export interface DetailDebug {
   updateMs: number[];
   lastOutline: () => number[][];
   style: () => LayerStyle;
+  /** The SVG importer alone: rings in world units (y up), or the error's code and message. */
+  parseSvg: (text: string) => Promise<{ rings: number[][]; warnings: string[]; viewBox: Box | null } | { code: string; message: string }>;
 }
 
 declare global {
@@ -103,6 +105,15 @@ export class DetailController {
       updateMs: [],
       lastOutline: () => this.layer.lastOutline.map((r) => [...r]),
       style: () => this.layer.getStyle(),
+      parseSvg: async (text) => {
+        try {
+          const o = parseSvgOutline(await this.loadCore(), text);
+          return { rings: o.rings.map((r) => [...r]), warnings: o.warnings, viewBox: o.viewBox };
+        } catch (e) {
+          const d = detailError(e);
+          return { code: d.code, message: d.message };
+        }
+      },
     };
     window.__detail = this.debug;
     this.layer.onUpdate = (_f, ms) => {

@@ -139,7 +139,7 @@ export function parseSvgOutline(c: Core, text: string, tolerance = 0.004): SvgOu
         for (let i = 0; i < r.length; i += 2) {
           const [x, y] = [r[i]!, r[i + 1]!];
           w[i] = m.a * x + m.c * y + m.e;
-          w[i + 1] = -(m.b * x + m.d * y + m.f); // SVG y points down; the world's up
+          w[i + 1] = 0 - (m.b * x + m.d * y + m.f); // SVG y points down; the world's up (0 − v: no −0)
         }
         out.push(w);
       }
@@ -163,7 +163,7 @@ function rootBox(root: Element): Box | null {
   const vb = (root.getAttribute('viewBox') ?? '').trim().split(/[\s,]+/).map(Number);
   let [x, y, w, h] = vb.length === 4 && vb.every(Number.isFinite) ? vb : [0, 0, parseFloat(root.getAttribute('width') ?? ''), parseFloat(root.getAttribute('height') ?? '')];
   if (!(w! > 0 && h! > 0)) return null;
-  return { minX: x!, maxX: x! + w!, minY: -(y! + h!), maxY: -y! };
+  return { minX: x!, maxX: x! + w!, minY: 0 - (y! + h!), maxY: 0 - y! };
 }
 
 export function ringsBox(rs: Rings): Box {
