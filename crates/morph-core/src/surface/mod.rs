@@ -51,6 +51,14 @@
 //!   fine surface has parts (a limb, a far-away copy, a different scale) the mesh does not
 //!   carry.
 //!
+//! - **Open surfaces.** Elevations move points along the normal only, so at an open
+//!   rim (the disk's, the vase's) the rebuilt surface ends where the coarse boundary
+//!   edges end: a fine rim that runs outside the coarse boundary polygon (a circle around
+//!   a 12-gon of chords) is cut to it, and rays from the coarse rim may just miss the fine
+//!   rim (they are filled). Put coarse rim nodes on the fine rim, as the demos do.
+//! - **Orientation.** The fine surface's triangle winding is not used; the sign of s
+//!   comes from the directors alone.
+//!
 //! # Rebuilding and blending
 //!
 //! [`SurfaceModel::surface`] rebuilds any configuration (positions, directors) with any
