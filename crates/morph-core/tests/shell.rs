@@ -321,3 +321,22 @@ fn a_3d_path_solves_with_newton_below_the_linear_blend() {
     assert_eq!(back, sol.path);
     assert_eq!(e, sol.energy);
 }
+
+#[test]
+fn the_disk_to_vase_demo_solves_to_65_frames_without_inverted_elements() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../web/demos/3d/vase.json");
+    let p = Problem::from_json(&std::fs::read_to_string(path).unwrap()).unwrap();
+    assert_eq!(p.mesh.kind, ElementKind::Shell);
+    let sol = solve(&p, &SolveOptions::default(), &mut |_| true).unwrap();
+    assert!(sol.report.converged, "{:?}", sol.report);
+    assert_eq!(sol.path.n_frames, 65);
+    let m = morph_core::metrics::compute(&p.mesh, &p.material, &sol.path);
+    assert_eq!(m.inverted_count, 0);
+    assert!(sol.energy.is_finite() && sol.energy > 0.0);
+    let (lam, mu) = p.material.lame_3d();
+    let lin = linear_path(&p.keys, 64, 6);
+    let u_lin = path_energy(&p.mesh, lam, mu, &lin.coords, lin.n_frames).unwrap();
+    assert!(sol.energy < u_lin, "U {} vs the linear blend's {u_lin}", sol.energy);
+    // The last frame is the vase.
+    assert_eq!(sol.path.frame(64), &p.keys[1][..]);
+}
