@@ -145,10 +145,12 @@ test('heads: the head pair solves in the worker with a finite U and no inverted 
 test('picking: four point pairs on the two surfaces make a quad; it is drawn and solves', async ({ page }) => {
   test.setTimeout(60_000);
   const problems = watchProblems(page);
+  // Pick while the demo solves (its surfaces are what we pick on); the picked solve replaces it.
   await page.goto('/view3d.html?demo=vase');
-  await solved3(page);
   await page.locator('[data-mode=pick]').click();
   await expect(page.locator('#pick')).toBeVisible();
+  await expect(page.locator('#pick-name-a')).toHaveText('vase-0.obj');
+  await expect(page.locator('#pick-name-b')).toHaveText('vase-1.obj');
   const a = (await page.locator('#host-pick-a canvas').boundingBox())!;
   const b = (await page.locator('#host-pick-b canvas').boundingBox())!;
   // A square around each view's centre, clicked in the same order on both keys.
@@ -194,7 +196,7 @@ test('picking: four point pairs on the two surfaces make a quad; it is drawn and
   expect(blue(afterB)).toBeGreaterThan(blue(beforeB) + 40);
   // Solve the one-quad problem.
   await page.locator('#pick-solve').click();
-  await solved3(page, 2);
+  await solved3(page, 1);
   const d = await page.evaluate(() => ({ ...window.__view3d }));
   expect(d.nQuads).toBe(1);
   expect(d.nNodes).toBe(4);
@@ -205,8 +207,9 @@ test('picking: four point pairs on the two surfaces make a quad; it is drawn and
 });
 
 test('errors: a bad problem file and a bad surface file are named; cancel stops a solve', async ({ page }) => {
+  test.setTimeout(60_000);
   const problems = watchProblems(page);
-  await page.goto('/view3d.html?demo=vase');
+  await page.goto('/view3d.html?demo=vase&steps=8');
   await solved3(page);
   await page.setInputFiles('#open-file', { name: 'broken.json', mimeType: 'application/json', buffer: Buffer.from('{"format": ') });
   await expect(page.locator('#status')).toHaveAttribute('data-state', 'error');
@@ -221,13 +224,17 @@ test('errors: a bad problem file and a bad surface file are named; cancel stops 
   const twoD = { format: 'actual-morph/problem', version: 1, quads: [[0, 1, 2, 3]], keys: [[[0, 0], [1, 0], [1, 1], [0, 1]], [[0, 0], [1, 0], [1, 1], [0, 1]]] };
   await page.setInputFiles('#open-file', { name: 'flat.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify(twoD)) });
   await expect(page.locator('#status')).toContainText('"dim": 3');
+  const square = [[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0]];
+  const outOfRange = { format: 'actual-morph/problem', version: 1, dim: 3, quads: [[0, 1, 2, 9]], keys: [square, square] };
+  await page.setInputFiles('#open-file', { name: 'range.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify(outOfRange)) });
+  await expect(page.locator('#status')).toContainText('range.json: quad 0 refers to node 9');
   // A solve the core rejects: its message and code.
-  const bad = { format: 'actual-morph/problem', version: 1, dim: 3, quads: [[0, 1, 2, 9]], keys: [[[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0]], [[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0]]] };
+  const bad = { format: 'actual-morph/problem', version: 1, dim: 3, quads: [[0, 1, 2, 3]], keys: [square, square], material: { young: 1, poisson: 0.7 } };
   await page.setInputFiles('#open-file', { name: 'bad.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify(bad)) });
   await expect(page.locator('#status')).toHaveAttribute('data-state', 'error');
   await expect(page.locator('#status')).toContainText('The solve failed');
   const err = await page.evaluate(() => window.__view3d.error);
-  expect(err?.code).not.toBe('error');
+  expect(err?.code).toBe('bad-material');
   // Cancel.
   await page.locator('[data-demo=vase]').click();
   await expect(page.locator('#cancel')).toBeEnabled();
@@ -236,5 +243,6 @@ test('errors: a bad problem file and a bad surface file are named; cancel stops 
   await expect(page.locator('#solve')).toBeEnabled();
   await page.locator('#solve').click();
   await solved3(page, 2);
+  await expect(page.locator('#status')).toHaveAttribute('data-state', 'ready');
   expectNoProblems(problems);
 });

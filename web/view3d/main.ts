@@ -26,6 +26,8 @@ interface Loaded {
   /** Per key: its fine surface, if given. */
   surfaces: (S.Mesh3 | null)[];
   names: string[];
+  /** The elevation maps, built after the first solve (they depend on the keys only); null model: they failed. */
+  detail?: { model: S.SurfaceDetail | null; tris: Uint32Array | null; note: string; banner?: string };
 }
 
 interface Solved {
@@ -337,7 +339,6 @@ function metrics(): void {
     rows.push(['inverted elements', String(debug.invertedCount ?? 0)]);
     if (debug.timings.solveWorkerMs !== undefined) rows.push(['solve time', `${(debug.timings.solveWorkerMs / 1000).toFixed(2)} s`]);
     if (detailTris) rows.push(['fine triangles', String(detailTris.length / 3)]);
-    if (debug.timings.detailMs !== undefined) rows.push(['elevation maps', `${debug.timings.detailMs.toFixed(0)} ms`]);
   } else if (loaded?.problem) {
     rows.push(['quads · nodes', `${loaded.problem.quads.length} · ${nNodes(loaded.problem)}`]);
     rows.push(['keys', String(loaded.problem.keys.length)]);
@@ -445,12 +446,12 @@ async function openFiles(files: File[]): Promise<void> {
 }
 
 async function setLoaded(l: Loaded): Promise<void> {
+  if (loaded && loaded !== l) loaded.detail?.model?.free?.();
   loaded = l;
   debug.demo = l.id === 'file' ? null : l.id;
   debug.error = null;
   banner(null);
   client.cancel();
-  solved?.detail?.free?.();
   solved = null;
   detailTris = null;
   debug.energy = debug.linearEnergy = debug.invertedCount = null;
@@ -539,7 +540,6 @@ async function solve(): Promise<void> {
     if (lin) debug.timings.linearWorkerMs = lin.workerMs;
     let inv = 0;
     for (let i = 0; i < r.inverted.length; i++) inv += r.inverted[i]!;
-    solved?.detail?.free?.();
     solved = { problem, result: r, linear: lin && lin.dim === 3 ? lin : null, detail: null, steps };
     debug.energy = r.energy;
     debug.linearEnergy = solved.linear?.energy ?? null;
@@ -548,10 +548,16 @@ async function solve(): Promise<void> {
     debug.nNodes = r.nNodes;
     ladder(r.report.levels.length, r.report.levels.length);
     if (l.surfaces.length && S.hasSurfaceApi()) {
-      setLoading('Building the elevation maps…');
-      await new Promise((res) => requestAnimationFrame(() => setTimeout(res)));
-      if (gen !== solveGen) return;
-      buildDetail(solved, l);
+      if (!l.detail) {
+        setLoading('Building the elevation maps…');
+        await new Promise((res) => requestAnimationFrame(() => setTimeout(res)));
+        if (gen !== solveGen) return;
+        l.detail = buildDetail(solved, l);
+        if (l.detail.banner) banner(l.detail.banner, 'info');
+      }
+      solved.detail = l.detail.model;
+      detailTris = l.detail.tris;
+      detailNote(l.detail.note);
     }
     debug.detail = !!solved.detail;
     setLoading(null);
@@ -580,14 +586,12 @@ async function solve(): Promise<void> {
   }
 }
 
-function buildDetail(s: Solved, l: Loaded): void {
+function buildDetail(s: Solved, l: Loaded): NonNullable<Loaded['detail']> {
   const r = s.result;
-  if (!r.directors) {
-    detailNote('The core’s result has no directors: the coarse shell patches are shown shaded.');
-    return;
-  }
+  const none = (note: string) => ({ model: null, tris: null, note });
+  if (!r.directors) return none('The core’s result has no directors: the coarse shell patches are shown shaded.');
   const nk = s.problem.keys.length;
-  if (l.surfaces.length !== nk || l.surfaces.some((x) => !x)) return;
+  if (l.surfaces.length !== nk || l.surfaces.some((x) => !x)) return none('No fine surface for every key: the coarse shell patches are shown shaded.');
   const n = r.nNodes * 3;
   const kp = new Float64Array(nk * n);
   const kd = new Float64Array(nk * n);
@@ -598,22 +602,18 @@ function buildDetail(s: Solved, l: Loaded): void {
   }
   const t0 = performance.now();
   try {
-    s.detail = S.buildDetail(quadArray(s.problem), kp, kd, nk, l.surfaces as S.Mesh3[], DETAIL_RESOLUTION);
-    detailTris = s.detail.triangles();
+    const model = S.buildDetail(quadArray(s.problem), kp, kd, nk, l.surfaces as S.Mesh3[], DETAIL_RESOLUTION);
     debug.timings.detailMs = performance.now() - t0;
-    const missed = Array.from({ length: nk }, (_, k) => s.detail!.keyMissed(k).reduce((a, b) => a + b, 0));
-    detailNote(
-      `Fine surfaces: ${l.names.join(', ')}; elevation maps at resolution ${s.detail.resolution}` +
-        (missed.some((m) => m > 0) ? `; grid vertices that missed the fine surface, per key: ${missed.join(', ')}.` : '.'),
-    );
+    const missed = Array.from({ length: nk }, (_, k) => model.keyMissed(k).reduce((a, b) => a + b, 0));
+    const note =
+      `Fine surfaces: ${l.names.join(', ')}; elevation maps at resolution ${model.resolution} (built in ${debug.timings.detailMs.toFixed(0)} ms)` +
+      (missed.some((m) => m > 0) ? `; grid vertices that missed the fine surface, per key: ${missed.join(', ')}.` : '.');
+    return { model, tris: model.triangles(), note };
   } catch (e) {
     // The path is good; only the fine surfaces do not fit this mesh (e.g. a picked mesh
     // that covers part of them): say why and show the coarse patches.
-    s.detail = null;
-    detailTris = null;
     const msg = `The fine surfaces could not be mapped onto this mesh: ${S.errorText(e)}. Showing the coarse shell patches.`;
-    detailNote(msg);
-    banner(msg, 'info');
+    return { ...none(msg), banner: msg };
   }
 }
 /** Samples per patch side of the rebuilt surface. */

@@ -62,6 +62,10 @@ export function problem3FromJson(raw: unknown): Problem3 {
   keys.forEach((k, i) => {
     if (k.length !== n) throw new Problem3Error(`key ${i} has ${k.length} nodes, key 0 has ${n}`);
   });
+  quads.forEach((q, i) => {
+    const bad = q.find((v) => v >= n);
+    if (bad !== undefined) throw new Problem3Error(`quad ${i} refers to node ${bad}, but the keys have ${n} nodes`);
+  });
   const p: Problem3 = {
     quads,
     keys,

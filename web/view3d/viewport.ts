@@ -60,11 +60,28 @@ export class Viewport {
     const dir = (viewDir ?? defaultViewDir(up)).clone().normalize();
     const fov = (this.camera.fov * Math.PI) / 180;
     const fit = Math.min(fov, 2 * Math.atan(Math.tan(fov / 2) * Math.max(0.3, this.camera.aspect)));
-    const d = (r / Math.sin(fit / 2)) * 1.02;
+    let d = (r / Math.sin(fit / 2)) * 1.02;
     this.camera.near = d / 100;
     this.camera.far = d * 100;
-    this.camera.position.copy(c).addScaledVector(dir, d);
     this.controls.target.copy(c);
+    // The sphere is conservative; move in until the box's corners fill ~85 % of the view.
+    const corners = [0, 1, 2, 3, 4, 5, 6, 7].map(
+      (i) => new THREE.Vector3(i & 1 ? box.max.x : box.min.x, i & 2 ? box.max.y : box.min.y, i & 4 ? box.max.z : box.min.z),
+    );
+    for (let it = 0; it < 4; it++) {
+      this.camera.position.copy(c).addScaledVector(dir, d);
+      this.camera.lookAt(c);
+      this.camera.updateMatrixWorld();
+      this.camera.updateProjectionMatrix();
+      let m = 0;
+      for (const p of corners) {
+        const v = p.clone().project(this.camera);
+        m = Math.max(m, Math.abs(v.x), Math.abs(v.y));
+      }
+      if (!(m > 0) || !Number.isFinite(m)) break;
+      d *= Math.min(1.5, Math.max(0.5, 0.5 + (0.5 * m) / 0.85));
+    }
+    this.camera.position.copy(c).addScaledVector(dir, d);
     this.camera.updateProjectionMatrix();
     this.controls.update();
     this.request();
