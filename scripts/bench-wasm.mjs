@@ -1,5 +1,5 @@
 // WASM-in-Node timing of the same Newton ladder as `cargo bench` (web/pkg must be built:
-// `npm run build:wasm`). Usage: node scripts/bench-wasm.mjs [reps]
+// `npm run build:wasm`), then the 3D demos through solveProblem. Usage: node scripts/bench-wasm.mjs [reps]
 import { readFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import { dirname, join } from 'node:path';
@@ -25,5 +25,22 @@ for (const name of ['bar-arch', 'bar-rot90', 'gymnast-ab', 'gymnast-abc']) {
   }
   times.sort((a, b) => a - b);
   console.log(`| ${name} | ${res.nFrames} | ${times[times.length >> 1].toFixed(1)} | ${res.energy.toExponential(10)} |`);
+  res.free();
+}
+
+console.log(`\n| 3D demo | frames | wasm ms (median of ${Math.min(reps, 3)}) | U |`);
+console.log('|---|---|---|---|');
+for (const name of ['vase', 'heads']) {
+  const text = readFileSync(join(root, 'web/demos/3d', `${name}.json`), 'utf8');
+  const times = [];
+  let res;
+  for (let i = 0; i < Math.min(reps, 3); i++) {
+    const t0 = performance.now();
+    res?.free();
+    res = core.solveProblem(text, JSON.stringify({ steps: 64 }));
+    times.push(performance.now() - t0);
+  }
+  times.sort((a, b) => a - b);
+  console.log(`| ${name} | ${res.nFrames} | ${times[times.length >> 1].toFixed(0)} | ${res.energy.toExponential(6)} |`);
   res.free();
 }
