@@ -296,6 +296,20 @@ test('bad SVG files get named, specific errors; the coarse drawing stays', async
   await expect(page.locator('#detail-status')).toContainText('fit to mesh');
   await page.selectOption('#detail-place', 'fit');
   await expect(page.locator('body')).toHaveAttribute('data-detail', 'on');
+  // Drawing key A's outline by hand: a circle traced with the mouse around the disk key.
+  const builds = await page.evaluate(() => window.__detail.builds);
+  await page.click('#detail-draw-0');
+  await expect(page.locator('.detail-draw')).toBeVisible();
+  await page.waitForFunction(() => window.__morph.frame === 0);
+  const ring = await page.evaluate(() => Array.from({ length: 73 }, (_, i) => window.__morph.pageXY(2.03 * Math.cos((i * Math.PI) / 36), 2.85 + 2.03 * Math.sin((i * Math.PI) / 36))));
+  await page.mouse.move(ring[0]![0], ring[0]![1]);
+  await page.mouse.down();
+  for (const [x, y] of ring.slice(1)) await page.mouse.move(x, y);
+  await page.mouse.up();
+  await expect(page.locator('.detail-draw')).toHaveCount(0);
+  await page.waitForFunction((n) => window.__detail.builds > n, builds);
+  await expect(page.locator('.detail-key').nth(0)).toContainText('drawn outline');
+  await expect(page.locator('body')).toHaveAttribute('data-detail', 'on');
   await expect(page.locator('#detail-status')).toHaveAttribute('data-state', 'ready');
 });
 

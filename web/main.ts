@@ -107,6 +107,10 @@ const view = new MorphView(mainHost);
 /** Detailed outlines and images per key, drawn over the morph (web/detail/). */
 const detail = new DetailController(view, $('#detail'));
 detail.onError = (m) => banner(m);
+detail.seek = (f) => {
+  pb.pause();
+  pb.seek(f);
+};
 const pb = new Playback();
 const compare = new CompareViews($('#compare'));
 

@@ -9,12 +9,13 @@ import type { Box } from '../scene/shape';
 import type { Problem } from '../solver/problem';
 import { DetailError, detailError, loadCore, type Core, type Detail, type Rings } from './core';
 import type { GridStats, KeyImage } from './image-morph';
+import { drawOutline } from './draw';
 import { DetailLayer, type LayerStyle } from './layer';
 import { areaCentroid, fitRings, parseSvgOutline, ringsBox } from './svg';
 
 interface Slot {
   /** As imported (world units, y up) and where its image goes. */
-  source: { name: string; rings: Rings; rect: Box; warnings: string[] } | null;
+  source: { name: string; rings: Rings; rect: Box; warnings: string[]; exact?: boolean } | null;
   image: { name: string; image: TexImageSource } | null;
   error: string | null;
 }
@@ -86,6 +87,8 @@ export class DetailController {
   private readonly opts = el('div', { className: 'detail-opts' });
   private readonly status: HTMLElement;
   readonly debug: DetailDebug;
+  /** Show frame f (pauses playback); set by the page. */
+  seek: ((f: number) => void) | null = null;
   /** Errors worth a banner (import and build failures). */
   onError: ((message: string) => void) | null = null;
 
@@ -183,6 +186,8 @@ export class DetailController {
         image.value = '';
         if (f) void this.importImage(k, f);
       });
+      const draw = el('button', { type: 'button', className: 'file-btn', id: `detail-draw-${k}`, textContent: 'Draw', title: `Draw key ${keyName(k)}’s outline by hand over the view` });
+      draw.addEventListener('click', () => void this.drawKey(k));
       const info = s.error
         ? el('span', { className: 'detail-info bad', textContent: s.error })
         : el(
@@ -197,6 +202,7 @@ export class DetailController {
         el('span', { className: 'detail-k', textContent: keyName(k) }),
         el('label', { className: 'file-btn', title: `Import key ${keyName(k)}’s outline (SVG)` }, 'SVG…', outline),
         el('label', { className: 'file-btn', title: `Image for key ${keyName(k)} (the image morph)` }, 'Image…', image),
+        draw,
         info,
       );
     });
@@ -288,6 +294,22 @@ export class DetailController {
     if (ok) await this.rebuild(true);
   }
 
+  /** Draw key k's outline by hand (shown at key k's frame). */
+  async drawKey(k: number): Promise<void> {
+    const r = this.view.result;
+    const nk = this.slots.length;
+    if (r && nk > 1) this.seek?.(Math.round((k * (r.nFrames - 1)) / (nk - 1)));
+    const text = await drawOutline(this.view, `key ${keyName(k)}’s outline`);
+    if (!text) return;
+    const c = await this.loadCore();
+    this.paint = null;
+    const ok = this.setOutline(c, k, 'drawn outline', text);
+    // Drawn over the view: in world units already, whatever the placement.
+    if (ok) this.slots[k]!.source!.exact = true;
+    this.renderKeys();
+    if (ok) await this.rebuild(true);
+  }
+
   async importImage(k: number, file: File): Promise<void> {
     try {
       const img = await loadImage(file);
@@ -304,7 +326,7 @@ export class DetailController {
   private placed(k: number): { rings: Rings; rect: Box } | null {
     const s = this.slots[k]?.source;
     if (!s || !this.problem) return null;
-    if (this.placement === 'drawn') return { rings: s.rings, rect: s.rect };
+    if (this.placement === 'drawn' || s.exact) return { rings: s.rings, rect: s.rect };
     // The mesh of key k as one region: its quads' area and centroid.
     const key = this.problem.keys[k]!;
     const quads = this.problem.quads.map((q) => new Float64Array(q.flatMap((n) => key[n]!)));
@@ -442,6 +464,7 @@ export class DetailController {
     if (!images) {
       this.layer.image.clear();
       this.debug.grid = null;
+      this.layer.invalidate();
       return;
     }
     const b = ringsBox(placed[0]!.rings);
