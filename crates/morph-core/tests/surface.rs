@@ -494,3 +494,74 @@ fn bvh_crossings_and_closest_points() {
     let (d, p, _) = bvh.closest([2.0, 0.5, 0.25]).unwrap();
     assert!((d - 1.0).abs() < 1e-12 && (p[0] - 1.0).abs() < 1e-12);
 }
+
+#[cfg(not(target_arch = "wasm32"))]
+mod fuzz {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn samples() -> Vec<(Vec<u8>, SurfaceFormat)> {
+        let obj = b"v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\nf -1 -2 -3\n".to_vec();
+        let ply = (ply_header("ascii", 4, 1) + "0 0 0 255\n1 0 0 0\n1 1 0 0\n0 1 0.5 9\n4 0 1 2 3\n0 1\n").into_bytes();
+        let mut bply = ply_header("binary_little_endian", 4, 1).into_bytes();
+        for i in 0..4 {
+            for c in [i as f32, 0.5, 1.0] {
+                bply.extend(c.to_le_bytes());
+            }
+            bply.push(1);
+        }
+        bply.push(3);
+        for v in [0i32, 1, 2, 0, 1] {
+            bply.extend(v.to_le_bytes());
+        }
+        let (buf, _) = gltf_parts(None);
+        let uri = format!("data:application/octet-stream;base64,{}", base64_encode(&buf));
+        let (_, gltf) = gltf_parts(Some(&uri));
+        vec![
+            (obj, SurfaceFormat::Obj),
+            (ply, SurfaceFormat::Ply),
+            (bply, SurfaceFormat::Ply),
+            (gltf.into_bytes(), SurfaceFormat::Gltf),
+        ]
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 400, ..ProptestConfig::default() })]
+
+        /// Mutated files give a surface or a named error, never a panic.
+        #[test]
+        fn mutated_files_never_panic(which in 0usize..4, edits in prop::collection::vec((any::<usize>(), any::<u8>()), 1..8), cut in any::<usize>()) {
+            let (mut bytes, f) = samples().swap_remove(which);
+            for (at, b) in edits {
+                let i = at % bytes.len();
+                bytes[i] = b;
+            }
+            bytes.truncate(cut % (bytes.len() + 1));
+            let _ = parse_surface(&bytes, f);
+            let _ = parse_surface(&bytes, SurfaceFormat::Glb);
+        }
+
+        #[test]
+        fn random_bytes_never_panic(bytes in prop::collection::vec(any::<u8>(), 0..200)) {
+            for f in [SurfaceFormat::Obj, SurfaceFormat::Ply, SurfaceFormat::Gltf, SurfaceFormat::Glb] {
+                let _ = parse_surface(&bytes, f);
+            }
+        }
+    }
+
+    #[test]
+    fn huge_counts_are_refused_without_allocating() {
+        let json = r#"{"meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],
+            "accessors":[{"componentType":5126,"count":99999999999,"type":"VEC3"}]}"#;
+        assert!(matches!(parse_surface(json.as_bytes(), SurfaceFormat::Gltf), Err(MorphError::TooLarge(_))));
+        let json = r#"{"meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],
+            "accessors":[{"bufferView":0,"byteOffset":18446744073709551615,"componentType":5126,"count":3,"type":"VEC3"}],
+            "bufferViews":[{"buffer":0,"byteLength":36}],"buffers":[{"uri":"data:application/octet-stream;base64,AAAA","byteLength":3}]}"#;
+        assert!(parse_surface(json.as_bytes(), SurfaceFormat::Gltf).is_err());
+        let ply = "ply\nformat binary_little_endian 1.0\nelement vertex 40000000\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
+        assert!(matches!(
+            parse_surface(ply.as_bytes(), SurfaceFormat::Ply),
+            Err(MorphError::MalformedSurface { byte: Some(_), .. })
+        ));
+    }
+}

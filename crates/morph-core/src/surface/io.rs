@@ -533,6 +533,9 @@ fn gltf_from_json(json: &[u8], bin: Option<&[u8]>, f: SurfaceFormat) -> Result<T
         }
         let comps = if want == "VEC3" { 3 } else { 1 };
         let count = uint(acc, "count").ok_or_else(|| bad(format!("accessor {a} has no count")))?;
+        if count > super::MAX_SURFACE_SIZE {
+            return Err(MorphError::TooLarge(format!("glTF accessor {a} has {count} elements")));
+        }
         let ct = uint(acc, "componentType").unwrap_or(0);
         let (scalar, size) = match ct {
             5121 => (Scalar::U8, 1),
@@ -563,7 +566,11 @@ fn gltf_from_json(json: &[u8], bin: Option<&[u8]>, f: SurfaceFormat) -> Result<T
         let view_bytes = &buf[v_off..v_off + v_len];
         let stride = uint(view, "byteStride").unwrap_or(comps * size).max(comps * size);
         let a_off = uint(acc, "byteOffset").unwrap_or(0);
-        if count > 0 && a_off + (count - 1) * stride + comps * size > view_bytes.len() {
+        let end = (count.max(1) - 1)
+            .checked_mul(stride)
+            .and_then(|e| e.checked_add(a_off))
+            .and_then(|e| e.checked_add(comps * size));
+        if count > 0 && end.is_none_or(|e| e > view_bytes.len()) {
             return Err(bad(format!("accessor {a} runs past its bufferView")));
         }
         let mut out = Vec::with_capacity(count * comps);
