@@ -606,6 +606,11 @@ fn report(name: &str, quads: &[[usize; 4]], keys: &[Vec<f64>], surfaces: &[TriSu
                 )
                 .unwrap();
                 let hb = hausdorff(&bare, f);
+                if let Ok(dir) = std::env::var("GEN_REBUILT") {
+                    // The rebuilt key and its bare patches, for looking at.
+                    let _ = std::fs::write(format!("{dir}/{name}-{k}-rebuilt.obj"), write_obj(&m.key_surface(k), 4));
+                    let _ = std::fs::write(format!("{dir}/{name}-{k}-patches.obj"), write_obj(&bare, 4));
+                }
                 if std::env::var("GEN_DEBUG").is_ok() {
                     let rb = m.key_surface(k);
                     for (what, a, b) in [("rebuilt→fine", &rb, f), ("fine→rebuilt", f, &rb)] {
