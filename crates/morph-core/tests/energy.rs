@@ -3,7 +3,7 @@
 #![cfg(not(target_arch = "wasm32"))]
 
 use morph_core::energy::{energy_gradient, path_energy, FreeMap, HessianPattern};
-use morph_core::path::{fixed_coordinates, gauge_nodes, linear_path};
+use morph_core::path::{fixed_coordinates, linear_path};
 use morph_core::{Material, Mesh};
 use proptest::prelude::*;
 

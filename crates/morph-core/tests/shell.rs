@@ -222,10 +222,10 @@ fn assembled_shell_gradient_and_hessian_match_finite_differences() {
     let n = fm.n_free;
     let mut hd = vec![0.0; n * n];
     for c in 0..n {
-        for k in pat.col_ptr[c] as usize..pat.col_ptr[c + 1] as usize {
-            let r = pat.row_idx[k] as usize;
-            hd[r * n + c] = vals[k];
-            hd[c * n + r] = vals[k];
+        let range = pat.col_ptr[c] as usize..pat.col_ptr[c + 1] as usize;
+        for (&r, &v) in pat.row_idx[range.clone()].iter().zip(&vals[range]) {
+            hd[r as usize * n + c] = v;
+            hd[c * n + r as usize] = v;
         }
     }
     let mut x = vec![0.0; n];

@@ -181,18 +181,34 @@ fn displacement(x_prev: &[f64], x_cur: &[f64]) -> [f64; DOFS] {
     std::array::from_fn(|i| x_cur[i] - x_prev[i])
 }
 
+/// What a Gauss point needs: the vector-node gradients G, J = Σ X_v ⊗ G_v of the previous
+/// configuration and A = Σ u_v ⊗ G_v (row-major 3×3).
+struct GaussPoint {
+    g: [[f64; 3]; 8],
+    j: [f64; 9],
+    a: [f64; 9],
+}
+
+/// [`GaussPoint`] at (ξ, η, ζ); `None` if det J ≤ 0 there.
+#[inline]
+fn gauss_kinematics(x_prev: &[f64], u: &[f64], xi: f64, eta: f64, zeta: f64) -> Option<GaussPoint> {
+    let g = vector_node_gradients(xi, eta, zeta);
+    let j = gradient_in_reference(x_prev, &g);
+    if det3(&j).partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
+        return None;
+    }
+    let a = gradient_in_reference(u, &g);
+    Some(GaussPoint { g, j, a })
+}
+
 /// Step energy uᵀ Kₑ(X_prev) u (Eq. 8 for one shell element and step), `None` if the
 /// previous configuration has det J ≤ 0 at a Gauss point.
 pub fn step_energy(x_prev: &[f64], x_cur: &[f64], lam: f64, mu: f64) -> Option<f64> {
     let u = displacement(x_prev, x_cur);
     let mut e = 0.0;
     for [xi, eta, zeta] in gauss_points() {
-        let g = vector_node_gradients(xi, eta, zeta);
-        let j = gradient_in_reference(x_prev, &g);
-        if det3(&j).partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
-            return None;
-        }
-        e += phi(&gradient_in_reference(&u, &g), &j, lam, mu, None);
+        let GaussPoint { j, a, .. } = gauss_kinematics(x_prev, &u, xi, eta, zeta)?;
+        e += phi(&a, &j, lam, mu, None);
     }
     Some(e)
 }
@@ -227,12 +243,8 @@ pub fn step_energy_gradient(x_prev: &[f64], x_cur: &[f64], lam: f64, mu: f64, gr
     let mut e = 0.0;
     let mut gphi = [0.0; 18];
     for [xi, eta, zeta] in gauss_points() {
-        let g = vector_node_gradients(xi, eta, zeta);
-        let j = gradient_in_reference(x_prev, &g);
-        if det3(&j).partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
-            return None;
-        }
-        e += phi(&gradient_in_reference(&u, &g), &j, lam, mu, Some(&mut gphi));
+        let GaussPoint { g, j, a } = gauss_kinematics(x_prev, &u, xi, eta, zeta)?;
+        e += phi(&a, &j, lam, mu, Some(&mut gphi));
         accumulate_gradient(&gphi, &g, &mut gux);
     }
     to_prev_cur(&gux, grad);
@@ -255,12 +267,7 @@ pub fn step_energy_derivatives(
     let mut hux = [0.0; N * N];
     let mut e = 0.0;
     for [xi, eta, zeta] in gauss_points() {
-        let g = vector_node_gradients(xi, eta, zeta);
-        let j = gradient_in_reference(x_prev, &g);
-        if det3(&j).partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
-            return None;
-        }
-        let a = gradient_in_reference(&u, &g);
+        let GaussPoint { g, j, a } = gauss_kinematics(x_prev, &u, xi, eta, zeta)?;
         let ad: [Dual<18>; 9] = std::array::from_fn(|i| Dual::var(a[i], i));
         let jd: [Dual<18>; 9] = std::array::from_fn(|i| Dual::var(j[i], 9 + i));
         let mut gd = [Dual::<18>::cst(0.0); 18];
