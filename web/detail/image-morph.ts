@@ -224,6 +224,10 @@ export class ImageMorph {
           const a = ng + r * nr + at + i;
           const b = ng + r * nr + at + ((i + 1) % m);
           const [c, d] = [a + nr, b + nr];
+          // Rows that coincide (the outline inside the mesh: min(e, 0) = e) make no triangles
+          // (each one costs, even empty, in software WebGL).
+          const same = (u: number, v: number) => pts[2 * u] === pts[2 * v] && pts[2 * u + 1] === pts[2 * v + 1];
+          if (same(a, c) && same(b, d)) continue;
           if (kinds[a] && kinds[b] && kinds[c] && kinds[d]) tri.push(a, b, d, a, d, c);
         }
       }
