@@ -12,7 +12,6 @@ const FILL = 0xd9a441;
 /** Outline width on screen (CSS px). */
 const LINE_PX = 2;
 const INK = 0x1d2430;
-export const FILL_RGB = [0xd9, 0xa4, 0x41] as const;
 
 export interface LayerStyle {
   outline: boolean;
@@ -149,7 +148,9 @@ export class DetailLayer {
     const r = this.view.result;
     const d = this.detail;
     if (!d || !r) return;
-    const styleKey = JSON.stringify(this.style);
+    // The line's width is set in world units from the zoom: a new zoom is a new drawing.
+    const zoom = this.view.toScreen(1, 0)[0] - this.view.toScreen(0, 0)[0];
+    const styleKey = `${JSON.stringify(this.style)} ${zoom.toFixed(3)}`;
     if (this.drawn.result === r && this.drawn.frame === f && this.drawn.style === styleKey) return;
     const t0 = performance.now();
     this.drawn = { result: r, frame: f, style: styleKey };

@@ -206,7 +206,7 @@ export function areaCentroid(rs: Rings): { area: number; cx: number; cy: number 
 /**
  * Scale (uniformly) and move rings so that their area and centroid are `target`'s (e.g. a
  * key's mesh): an outline drawn at another scale or place, traced around the same shape.
- * The extra `carry` rings (e.g. an image rectangle) move with them.
+ * Returns the map, to apply to the rings and to anything placed with them (an image rect).
  */
 export function fitRings(rs: Rings, target: { area: number; cx: number; cy: number }): (r: Float64Array) => Float64Array {
   const own = areaCentroid(rs);
