@@ -4,6 +4,9 @@
 import { expect, test, type Page } from '@playwright/test';
 import { ARTIFACTS, expectNoProblems, recordTiming, watchProblems } from './helpers';
 
+const STRICT_CSP =
+  "default-src 'none'; script-src 'self' 'wasm-unsafe-eval'; worker-src 'self'; connect-src 'self'; style-src 'self'; img-src 'self' data:";
+
 async function solved3(page: Page, n = 1, timeout = 60_000): Promise<void> {
   await page.waitForFunction((n) => (window.__view3d?.solves ?? 0) >= n, n, { timeout });
 }
@@ -142,9 +145,20 @@ test('heads: the head pair solves in the worker with a finite U and no inverted 
   expectNoProblems(problems);
 });
 
-test('picking: four point pairs on the two surfaces make a quad; it is drawn and solves', async ({ page }) => {
+test('picking: four point pairs on the two surfaces make a quad; it is drawn and solves (under the app’s strict CSP)', async ({ page }) => {
   test.setTimeout(60_000);
   const problems = watchProblems(page);
+  await page.route('**/*', async (route) => {
+    try {
+      const res = await route.fetch();
+      await route.fulfill({ response: res, headers: { ...res.headers(), 'content-security-policy': STRICT_CSP } });
+    } catch {
+      // The page closed while this request was in flight.
+    }
+  });
+  await page.addInitScript(() =>
+    document.addEventListener('securitypolicyviolation', (e) => console.error(`CSP violation: ${e.violatedDirective} ${e.blockedURI}`)),
+  );
   // Pick while the demo solves (its surfaces are what we pick on); the picked solve replaces it.
   await page.goto('/view3d.html?demo=vase');
   await page.locator('[data-mode=pick]').click();
@@ -154,7 +168,7 @@ test('picking: four point pairs on the two surfaces make a quad; it is drawn and
   const a = (await page.locator('#host-pick-a canvas').boundingBox())!;
   const b = (await page.locator('#host-pick-b canvas').boundingBox())!;
   // A square around each view's centre, clicked in the same order on both keys.
-  const corners = [[-0.1, 0.08], [0.1, 0.08], [0.1, -0.06], [-0.1, -0.06]] as const;
+  const corners = [[-0.08, 0.06], [0.08, 0.06], [0.08, -0.05], [-0.08, -0.05]] as const;
   const at = (r: typeof a, [dx, dy]: readonly [number, number]) => [r.x + r.width * (0.5 + dx), r.y + r.height * (0.5 - dy)] as const;
   const colourAt = (sel: string, x: number, y: number) =>
     page.evaluate(

@@ -304,11 +304,13 @@ function plotSeries(): { label: string; values: ArrayLike<number>; colour: strin
 function fitCamera(): void {
   if (!loaded) return;
   const box = new THREE.Box3();
-  loaded.problem?.keys.forEach((k) => boxOf(k.flat(), box));
+  const pts: ArrayLike<number>[] = [];
+  loaded.problem?.keys.forEach((k) => pts.push(k.flat()));
   // A picked mesh may cover a small part of the surfaces: frame the mesh then.
-  if (loaded.id !== 'picked' || !loaded.problem) loaded.surfaces.forEach((s) => s && boxOf(s.positions, box));
+  if (loaded.id !== 'picked' || !loaded.problem) loaded.surfaces.forEach((s) => s && pts.push(s.positions));
+  pts.forEach((p) => boxOf(p, box));
   if (box.isEmpty()) return;
-  vSolve.fit(box, up);
+  vSolve.fit(box, up, pts);
   vLinear.copyCamera(vSolve);
 }
 

@@ -63,11 +63,13 @@ export class Picker {
       const s = surfaces[side];
       let obj: THREE.Object3D | null = null;
       let box: THREE.Box3 | null = null;
+      let pts: ArrayLike<number> | null = null;
       if (s) {
         const m = new FineMesh(s.triangles, s.positions.length / 3, side === 0 ? 0xc98f5e : 0x9bb8a0);
         m.update(s.positions);
         obj = m.mesh;
         box = boxOf(s.positions);
+        pts = s.positions;
       } else if (fallback) {
         const q = Uint32Array.from(fallback.quads.flat());
         const x = Float64Array.from(fallback.keys[side]!.flat());
@@ -75,11 +77,12 @@ export class Picker {
         pm.update(x);
         obj = pm.surface;
         box = boxOf(x);
+        pts = x;
       }
       this.targets[side] = obj;
       if (obj) v.root.add(obj);
       if (box) {
-        v.fit(box, up);
+        v.fit(box, up, pts ? [pts] : undefined);
         this.scale = Math.max(this.scale, box.getSize(new THREE.Vector3()).length());
       }
       v.request();

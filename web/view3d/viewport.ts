@@ -17,6 +17,8 @@ export class Viewport {
   /** Called when the user moves the camera. */
   onCamera: () => void = () => {};
   renders = 0;
+  /** The last framing, redone on a resize until the user moves the camera. */
+  private framing: { box: THREE.Box3; up: THREE.Vector3; points?: ArrayLike<number>[]; viewDir?: THREE.Vector3 } | null = null;
 
   constructor(readonly host: HTMLElement) {
     this.renderer = new THREE.WebGLRenderer({ antialias: true, alpha: true, preserveDrawingBuffer: true });
@@ -28,6 +30,7 @@ export class Viewport {
     host.appendChild(this.canvas);
     this.controls = new OrbitControls(this.camera, this.canvas);
     this.controls.enableDamping = false;
+    this.controls.addEventListener('start', () => (this.framing = null));
     this.controls.addEventListener('change', () => {
       this.request();
       this.onCamera();
@@ -53,7 +56,8 @@ export class Viewport {
   }
 
   /** Frame a box: seen from the front, a little from above, at a distance that fits it. */
-  fit(box: THREE.Box3, up: THREE.Vector3, viewDir?: THREE.Vector3): void {
+  fit(box: THREE.Box3, up: THREE.Vector3, points?: ArrayLike<number>[], viewDir?: THREE.Vector3): void {
+    this.framing = { box, up, ...(points ? { points } : {}), ...(viewDir ? { viewDir } : {}) };
     this.setUp(up);
     const c = box.getCenter(new THREE.Vector3());
     const r = Math.max(1e-6, box.getBoundingSphere(new THREE.Sphere()).radius);
@@ -64,11 +68,15 @@ export class Viewport {
     this.camera.near = d / 100;
     this.camera.far = d * 100;
     this.controls.target.copy(c);
-    // The sphere is conservative; move in until the box's corners fill ~85 % of the view.
-    const corners = [0, 1, 2, 3, 4, 5, 6, 7].map(
-      (i) => new THREE.Vector3(i & 1 ? box.max.x : box.min.x, i & 2 ? box.max.y : box.min.y, i & 4 ? box.max.z : box.min.z),
-    );
-    for (let it = 0; it < 4; it++) {
+    // The sphere is conservative; move in until the shape (a sample of its points, else the
+    // box's corners) fills ~85 % of the view.
+    const corners: THREE.Vector3[] = [];
+    const total = (points ?? []).reduce((n, a) => n + a.length / 3, 0);
+    const every = Math.max(1, Math.ceil(total / 4000));
+    for (const a of points ?? []) for (let i = 0; 3 * i + 2 < a.length; i += every) corners.push(new THREE.Vector3(a[3 * i]!, a[3 * i + 1]!, a[3 * i + 2]!));
+    if (corners.length === 0)
+      for (let i = 0; i < 8; i++) corners.push(new THREE.Vector3(i & 1 ? box.max.x : box.min.x, i & 2 ? box.max.y : box.min.y, i & 4 ? box.max.z : box.min.z));
+    for (let it = 0; it < 6; it++) {
       this.camera.position.copy(c).addScaledVector(dir, d);
       this.camera.lookAt(c);
       this.camera.updateMatrixWorld();
@@ -89,6 +97,7 @@ export class Viewport {
 
   /** Take another viewport's camera (compare: both views move together). */
   copyCamera(o: Viewport): void {
+    this.framing = null;
     this.camera.position.copy(o.camera.position);
     this.camera.up.copy(o.camera.up);
     this.camera.near = o.camera.near;
@@ -136,6 +145,8 @@ export class Viewport {
     this.renderer.setSize(w, h, false);
     this.camera.aspect = w / h;
     this.camera.updateProjectionMatrix();
+    const f = this.framing;
+    if (f) this.fit(f.box, f.up, f.points, f.viewDir);
     this.render();
   }
 }
