@@ -317,6 +317,9 @@ fn ssub(a: f64, b: f64, k: f64) -> f64 {
 enum Prim {
     Ell(V3, V3),
     Cap(V3, V3, f64, f64),
+    /// A layer of thickness t over an ellipsoid, growing smoothly from nothing at the
+    /// plane n·p = offset to t at 0.25 beyond it (on the side n points to).
+    Layer(V3, V3, f64, V3, f64),
 }
 
 #[derive(Clone, Copy)]
@@ -356,6 +359,8 @@ struct Look {
     neck: (f64, f64),
     /// A bun of hair at the back: centre, radius.
     bun: Option<(V3, f64)>,
+    /// Hair: thickness over the cranium, hairline height at the forehead and at the nape.
+    hair: (f64, f64, f64),
 }
 
 fn part(prim: Prim, mirror: bool, k: f64) -> Part {
@@ -370,6 +375,11 @@ impl Head {
             let e = match pt.prim {
                 Prim::Ell(c, r) => ellipsoid(q, c, r),
                 Prim::Cap(a, b, ra, rb) => capsule(q, a, b, ra, rb),
+                Prim::Layer(c, r, t, n, off) => {
+                    let u = ((n[0] * q[0] + n[1] * q[1] + n[2] * q[2] - off) / 0.25).clamp(0.0, 1.0);
+                    let w = t * u * u * (3.0 - 2.0 * u);
+                    ellipsoid(q, c, [r[0] + w, r[1] + w, r[2] + w])
+                }
             };
             d = if d.is_infinite() {
                 e
@@ -379,7 +389,7 @@ impl Head {
                 smin(d, e, pt.k)
             };
         }
-        -smin(-d, p[1] - self.bottom, 0.08)
+        -smin(-d, p[1] - self.bottom, 0.15)
     }
 
     /// The first surface point along the ray from far out towards `o` in direction −u:
@@ -415,6 +425,17 @@ impl Head {
             part(Prim::Ell(l.cheek.0, l.cheek.1), true, 0.1),
             part(Prim::Cap([0.0, 0.1, l.neck.1], [0.0, -1.25, l.neck.1], l.neck.0, l.neck.0 * 1.08), false, 0.16),
         ];
+        {
+            // A layer of hair over the cranium above the plane through the two hairline points.
+            let (t, yf, yb) = l.hair;
+            let (c, r) = l.cranium;
+            let (zf, zb) = (c[2] + r[2], c[2] - r[2]);
+            let (dy, dz) = (yf - yb, zf - zb);
+            let len = (dy * dy + dz * dz).sqrt();
+            let n = [0.0, dz / len, -dy / len];
+            let off = n[1] * yf + n[2] * (zf - 0.1);
+            parts.push(part(Prim::Layer(c, r, t, n, off), false, 0.01));
+        }
         if let Some((c, r)) = l.bun {
             parts.push(part(Prim::Ell(c, [r, 0.9 * r, 0.8 * r]), false, 0.12));
         }
@@ -510,6 +531,7 @@ fn man() -> Head {
         ear: (-0.04, -0.08, 0.26, 0.15, 0.05),
         neck: (0.45, -0.1),
         bun: None,
+        hair: (0.04, 0.62, -0.3),
     })
 }
 
@@ -527,6 +549,7 @@ fn woman() -> Head {
         ear: (0.0, -0.1, 0.2, 0.12, 0.04),
         neck: (0.36, -0.14),
         bun: Some(([0.0, 0.42, -0.98], 0.3)),
+        hair: (0.075, 0.58, -0.6),
     })
 }
 
