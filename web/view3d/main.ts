@@ -484,8 +484,18 @@ async function setLoaded(l: Loaded): Promise<void> {
         : 'No fine surfaces given: the coarse shell patches are shown shaded.',
   );
   if (mode === 'pick') preparePick();
-  if (l.problem) await solve();
-  else {
+  if (l.problem) {
+    // The worker solves while this thread builds the elevation maps (they need the keys only).
+    const solving = solve();
+    if (l.surfaces.length && S.hasSurfaceApi()) {
+      await new Promise((res) => requestAnimationFrame(() => setTimeout(res)));
+      if (loaded === l && !l.detail) {
+        l.detail = buildDetail(l.problem, l);
+        if (l.detail.banner) banner(l.detail.banner, 'info');
+      }
+    }
+    await solving;
+  } else {
     setLoading(null);
     setStatus('Pick a mesh on the two surfaces, then solve it.', 'idle');
   }
@@ -554,7 +564,7 @@ async function solve(): Promise<void> {
         setLoading('Building the elevation maps…');
         await new Promise((res) => requestAnimationFrame(() => setTimeout(res)));
         if (gen !== solveGen) return;
-        l.detail = buildDetail(solved, l);
+        l.detail = buildDetail(problem, l);
         if (l.detail.banner) banner(l.detail.banner, 'info');
       }
       solved.detail = l.detail.model;
@@ -588,23 +598,23 @@ async function solve(): Promise<void> {
   }
 }
 
-function buildDetail(s: Solved, l: Loaded): NonNullable<Loaded['detail']> {
-  const r = s.result;
+/**
+ * The elevation maps of the loaded surfaces over the problem's keys: the file's directors,
+ * or none (the core then takes the default directors, the nodal normals, which is the
+ * direction the solver's default directors have too).
+ */
+function buildDetail(problem: Problem3, l: Loaded): NonNullable<Loaded['detail']> {
   const none = (note: string) => ({ model: null, tris: null, note });
-  if (!r.directors) return none('The core’s result has no directors: the coarse shell patches are shown shaded.');
-  const nk = s.problem.keys.length;
+  const nk = problem.keys.length;
   if (l.surfaces.length !== nk || l.surfaces.some((x) => !x)) return none('No fine surface for every key: the coarse shell patches are shown shaded.');
-  const n = r.nNodes * 3;
+  const n = nNodes(problem) * 3;
   const kp = new Float64Array(nk * n);
-  const kd = new Float64Array(nk * n);
-  for (let k = 0; k < nk; k++) {
-    const f = Math.min(r.nFrames - 1, k * s.steps);
-    kp.set(r.frames.subarray(f * n, (f + 1) * n), k * n);
-    kd.set(r.directors.subarray(f * n, (f + 1) * n), k * n);
-  }
+  for (let k = 0; k < nk; k++) kp.set(keyFlat(problem, k), k * n);
+  const kd = problem.directors ? Float64Array.from(problem.directors.flat(2)) : new Float64Array(0);
+  setLoading('Building the elevation maps…');
   const t0 = performance.now();
   try {
-    const model = S.buildDetail(quadArray(s.problem), kp, kd, nk, l.surfaces as S.Mesh3[], DETAIL_RESOLUTION);
+    const model = S.buildDetail(quadArray(problem), kp, kd, nk, l.surfaces as S.Mesh3[], DETAIL_RESOLUTION);
     debug.timings.detailMs = performance.now() - t0;
     const missed = Array.from({ length: nk }, (_, k) => model.keyMissed(k).reduce((a, b) => a + b, 0));
     const note =
