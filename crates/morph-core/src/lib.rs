@@ -16,7 +16,14 @@
 //! problem file), [`output`] (the JSON path file) and [`detail`] (§2.2, §3.4: elevation
 //! maps over the mesh boundary and point-to-point correspondence).
 //!
-//! Coordinates are stored flat: node `a` of a configuration is `x[2a], x[2a+1]`; a path
+//! 3D (§4.3–4.4): [`shell`] is the paper's 8-node surface element (Eq. 10–11), selected
+//! by [`element::ElementKind`] on the mesh, with which every module above works
+//! unchanged; [`surface`] reads fine triangle surfaces (OBJ, PLY, glTF) and keeps their
+//! elevation maps over the shell patches. [`wasm`] and [`wasm_surface`] are the
+//! wasm-bindgen layer.
+//!
+//! Coordinates are stored flat: node `a` of a plane configuration is `x[2a], x[2a+1]`, of
+//! a shell configuration `x[6a..6a+3]` (position) and `x[6a+3..6a+6]` (director); a path
 //! holds all frames back to back.
 
 pub mod baseline;
