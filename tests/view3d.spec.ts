@@ -1,6 +1,7 @@
 // The 3D page (web/view3d.html): the disk → vase and heads demos solved in the worker,
 // playback, the silhouette of the last frame against the keys', compare, picking a quad on
 // the two keys' surfaces and solving it, and clear errors for bad files.
+import { readFileSync } from 'node:fs';
 import { expect, test, type Page } from '@playwright/test';
 import { ARTIFACTS, expectNoProblems, recordTiming, watchProblems } from './helpers';
 
@@ -211,6 +212,13 @@ test('picking: four point pairs on the two surfaces make a quad; it is drawn and
   const blue = (p: number[]) => p[2]! - p[0]!;
   expect(blue(afterA)).toBeGreaterThan(blue(beforeA) + 40);
   expect(blue(afterB)).toBeGreaterThan(blue(beforeB) + 40);
+  // Saved as a 3D problem file.
+  const dl = page.waitForEvent('download');
+  await page.locator('#save').click();
+  const file = JSON.parse(readFileSync((await (await dl).path())!, 'utf8')) as { dim: number; quads: number[][]; keys: number[][][] };
+  expect(file.dim).toBe(3);
+  expect(file.quads).toHaveLength(1);
+  expect(file.keys.map((k) => k.length)).toEqual([4, 4]);
   // Solve the one-quad problem.
   await page.locator('#pick-solve').click();
   await solved3(page, 1);

@@ -9,10 +9,11 @@ import { Playback, type LoopMode } from '../playback/clock';
 import { bindKeys } from '../playback/keyboard';
 import { SolverClient, isSolverError } from '../solver/client';
 import type { PathResult, ProgressInfo } from '../solver/protocol';
+import { download } from '../ui/files';
 import { drawStepPlot, fmt, reportTable } from '../ui/plots';
 import { FineMesh, PatchMesh, boxOf } from './meshes';
 import { Picker, type Side } from './picker';
-import { Problem3Error, keyFlat, nNodes, parseProblem3, toProblemText, type Problem3, type Vec3 } from './problem3';
+import { Problem3Error, keyFlat, nNodes, parseProblem3, problem3ToJson, toProblemText, type Problem3, type Vec3 } from './problem3';
 import * as S from './surface';
 import { Viewport } from './viewport';
 
@@ -714,6 +715,12 @@ cancelBtn.addEventListener('click', () => {
     solveBtn.disabled = false;
     cancelBtn.disabled = true;
   }
+});
+$('#save').addEventListener('click', () => {
+  const p = mode === 'pick' ? (picker.problem(Number(stepsSel.value) || 32) ?? loaded?.problem) : loaded?.problem;
+  if (!p) return banner('Nothing to save yet: load a demo or pick a mesh.', 'info');
+  const name = mode === 'pick' || loaded?.id === 'picked' ? 'picked-mesh' : (loaded?.id ?? 'problem');
+  download(`${name}.json`, JSON.stringify(problem3ToJson(p)));
 });
 const fileInput = $<HTMLInputElement>('#open-file');
 $('#open').addEventListener('click', () => fileInput.click());
