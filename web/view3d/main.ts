@@ -357,6 +357,7 @@ function metrics(): void {
     }),
   );
   plot.hidden = !solved;
+  $('#report').hidden = !solved;
   $('.plot-key').hidden = !solved;
   $('#u-solve').textContent = solved ? `U = ${fmt(solved.result.energy, 4)}` : '';
   $('#u-linear').textContent = solved?.linear ? `U = ${fmt(solved.linear.energy, 4)}` : solved ? 'not available' : '';
@@ -454,7 +455,11 @@ async function setLoaded(l: Loaded): Promise<void> {
   debug.demo = l.id === 'file' ? null : l.id;
   debug.error = null;
   banner(null);
+  solveGen++; // the solve in flight (if any) is for the old problem: drop its replies
   client.cancel();
+  cancelBtn.disabled = true;
+  solveBtn.disabled = !l.problem;
+  ladder(0, 0);
   solved = null;
   detailTris = null;
   debug.energy = debug.linearEnergy = debug.invertedCount = null;
