@@ -29,59 +29,7 @@ function errorReply(id: number | null, e: unknown, where?: string): Response {
   return msg;
 }
 
-/** The problem-text entry points of a 3D-capable core (checked at run time). */
-interface TextApi {
-  solveProblem?: (text: string, options: string, progress: (...a: number[]) => boolean) => core.MorphResult;
-  baselineProblem?: (text: string, options: string, which: string) => core.MorphResult;
-}
-
-function textApi<K extends keyof TextApi>(k: K): NonNullable<TextApi[K]> {
-  const f = (core as unknown as TextApi)[k];
-  if (typeof f !== 'function') throw new Error(`this build of the core has no ${k} (3D problems need a newer wasm build)`);
-  return f as NonNullable<TextApi[K]>;
-}
-
-/** Getters a 3D-capable core adds to `MorphResult` (read only when present). */
-interface MorphResult3 {
-  dim?: number;
-  directors?: () => Float64Array;
-}
-
-/** A getter the 3D result may lack (2D-only metrics): an empty array then. */
-function optional<T>(r: core.MorphResult, get: (r: core.MorphResult) => T, empty: T): T {
-  try {
-    return get(r);
-  } catch {
-    return empty;
-  }
-}
-
 function collect(r: core.MorphResult, kind: PathResult['kind'], workerMs: number): PathResult {
-  const r3 = r as unknown as MorphResult3;
-  if (typeof r3.dim === 'number' && r3.dim === 3) {
-    try {
-      return {
-        kind,
-        nNodes: r.nNodes,
-        nFrames: r.nFrames,
-        nQuads: r.nQuads,
-        dim: 3,
-        frames: r.frames(),
-        ...(typeof r3.directors === 'function' ? { directors: r3.directors.call(r) } : {}),
-        stepEnergy: r.stepEnergy(),
-        areaChange: optional(r, (r) => r.areaChange(), new Float64Array(0)),
-        inverted: r.inverted(),
-        energyDensity: optional(r, (r) => r.energyDensity(), new Float64Array(0)),
-        energy: r.energy,
-        worstAreaChange: optional(r, (r) => r.worstAreaChange, NaN),
-        report: JSON.parse(r.report()) as SolveReport,
-        pathJson: optional(r, (r) => r.pathJson(), ''),
-        workerMs,
-      };
-    } finally {
-      r.free();
-    }
-  }
   try {
     return {
       kind,
@@ -89,6 +37,8 @@ function collect(r: core.MorphResult, kind: PathResult['kind'], workerMs: number
       nFrames: r.nFrames,
       nQuads: r.nQuads,
       frames: r.frames(),
+      // A shell (3D) path: positions in `frames`, the directors beside them.
+      ...(r.dim === 3 ? { dim: 3, directors: r.directors() } : {}),
       stepEnergy: r.stepEnergy(),
       areaChange: r.areaChange(),
       inverted: r.inverted(),
@@ -111,6 +61,21 @@ function sendResult(id: number, result: PathResult): void {
   post({ type: 'result', id, ...result }, transfer);
 }
 
+/** The core's progress callback for request `id`: posts at most every PROGRESS_MS, and on every level change. */
+function throttledProgress(id: number) {
+  let last = -Infinity;
+  let lastLevel = -1;
+  return (level: number, nLevels: number, steps: number, frames: number, iteration: number, energy: number): boolean => {
+    const now = performance.now();
+    if (level !== lastLevel || now - last >= PROGRESS_MS) {
+      last = now;
+      lastLevel = level;
+      post({ type: 'progress', id, level, nLevels, steps, frames, iteration, energy });
+    }
+    return true;
+  };
+}
+
 function handle(req: Request): void {
   switch (req.type) {
     case 'version':
@@ -124,24 +89,7 @@ function handle(req: Request): void {
     }
     case 'solve': {
       const f = flatten(req.problem, req.options);
-      let last = -Infinity;
-      let lastLevel = -1;
-      const progress = (
-        level: number,
-        nLevels: number,
-        steps: number,
-        frames: number,
-        iteration: number,
-        energy: number,
-      ): boolean => {
-        const now = performance.now();
-        if (level !== lastLevel || now - last >= PROGRESS_MS) {
-          last = now;
-          lastLevel = level;
-          post({ type: 'progress', id: req.id, level, nLevels, steps, frames, iteration, energy });
-        }
-        return true;
-      };
+      const progress = throttledProgress(req.id);
       const t0 = performance.now();
       const r = req.start
         ? core.solveFrom(f.quads, f.keys, f.nKeys, f.optionsJson, req.start, progress)
@@ -150,27 +98,14 @@ function handle(req: Request): void {
       return;
     }
     case 'solveText': {
-      const solveProblem = textApi('solveProblem');
-      let last = -Infinity;
-      let lastLevel = -1;
-      const progress = (level: number, nLevels: number, steps: number, frames: number, iteration: number, energy: number): boolean => {
-        const now = performance.now();
-        if (level !== lastLevel || now - last >= PROGRESS_MS) {
-          last = now;
-          lastLevel = level;
-          post({ type: 'progress', id: req.id, level, nLevels, steps, frames, iteration, energy });
-        }
-        return true;
-      };
       const t0 = performance.now();
-      const r = solveProblem(req.problem.text, req.problem.optionsJson, progress);
+      const r = core.solveProblem(req.problem.text, req.problem.optionsJson, throttledProgress(req.id));
       sendResult(req.id, collect(r, 'solve', performance.now() - t0));
       return;
     }
     case 'baselineText': {
-      const baselineProblem = textApi('baselineProblem');
       const t0 = performance.now();
-      const r = baselineProblem(req.problem.text, req.problem.optionsJson, req.which);
+      const r = core.baselineProblem(req.problem.text, req.problem.optionsJson, req.which);
       sendResult(req.id, collect(r, req.which, performance.now() - t0));
       return;
     }

@@ -40,7 +40,6 @@ interface Solved {
 }
 
 interface View3dDebug {
-  surfaceApi: boolean;
   demo: string | null;
   solves: number;
   frame: number;
@@ -104,7 +103,6 @@ const DEMOS: Demo3[] = Object.keys(FILES)
 
 // ---- page state ----
 const debug: View3dDebug = {
-  surfaceApi: false,
   demo: null,
   solves: 0,
   frame: 0,
@@ -391,7 +389,7 @@ async function loadDemo(d: Demo3): Promise<void> {
   try {
     const [text, ...bufs] = await Promise.all([
       fetchOk(d.problemUrl).then((r) => r.text()),
-      ...(S.hasSurfaceApi() ? d.surfaces.map((s) => fetchOk(s.url).then((r) => r.arrayBuffer())) : []),
+      ...d.surfaces.map((s) => fetchOk(s.url).then((r) => r.arrayBuffer())),
     ]);
     if (gen !== loadGen) return;
     let problem: Problem3;
@@ -434,7 +432,6 @@ async function openFiles(files: File[]): Promise<void> {
         throw new Problem3Error(`${json[0].name}: ${e instanceof Error ? e.message : String(e)}`);
       }
     }
-    if (surf.length && !S.hasSurfaceApi()) throw new Error('this build of the core cannot read surface files yet');
     const surfaces: S.Mesh3[] = [];
     for (const f of surf) surfaces.push(parseNamed(new Uint8Array(await f.arrayBuffer()), f.name, S.formatOf(f.name)!));
     if (gen !== loadGen) return;
@@ -482,18 +479,12 @@ async function setLoaded(l: Loaded): Promise<void> {
   fitCamera();
   drawFrame(0);
   metrics();
-  detailNote(
-    !S.hasSurfaceApi()
-      ? 'This build of the core has no surface API yet: the coarse shell patches are shown shaded.'
-      : l.surfaces.length
-        ? `Fine surfaces: ${l.names.join(', ')}.`
-        : 'No fine surfaces given: the coarse shell patches are shown shaded.',
-  );
+  detailNote(l.surfaces.length ? `Fine surfaces: ${l.names.join(', ')}.` : 'No fine surfaces given: the coarse shell patches are shown shaded.');
   if (mode === 'pick') preparePick();
   if (l.problem) {
     // The worker solves while this thread builds the elevation maps (they need the keys only).
     const solving = solve();
-    if (l.surfaces.length && S.hasSurfaceApi()) {
+    if (l.surfaces.length) {
       await new Promise((res) => requestAnimationFrame(() => setTimeout(res)));
       if (loaded === l && !l.detail) {
         l.detail = buildDetail(l.problem, l);
@@ -565,7 +556,7 @@ async function solve(): Promise<void> {
     debug.nQuads = r.nQuads;
     debug.nNodes = r.nNodes;
     ladder(r.report.levels.length, r.report.levels.length);
-    if (l.surfaces.length && S.hasSurfaceApi()) {
+    if (l.surfaces.length) {
       if (!l.detail) {
         setLoading('Building the elevation maps…');
         await new Promise((res) => requestAnimationFrame(() => setTimeout(res)));
@@ -761,7 +752,6 @@ async function start(): Promise<void> {
     fail('The wasm core did not load', e);
     return;
   }
-  debug.surfaceApi = S.hasSurfaceApi();
   const want = new URLSearchParams(location.search).get('demo');
   const d = DEMOS.find((x) => x.id === want) ?? DEMOS[0];
   if (d) await loadDemo(d);

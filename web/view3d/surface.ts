@@ -1,41 +1,14 @@
 // The core's fine-surface API (src/wasm_surface.rs) on the page's own wasm instance:
 // parsing OBJ/PLY/glTF surfaces, building the elevation maps over the shell patches and
 // rebuilding the detailed surface of a frame. The math is the core's; this file only
-// loads the module, checks what the build offers and converts arrays.
+// loads the module and converts arrays.
 import init, * as core from '../pkg/morph_core.js';
 import wasmUrl from '../pkg/morph_core_bg.wasm?url';
 
 export type SurfaceFormat = 'obj' | 'ply' | 'gltf' | 'glb';
 
-export interface TriSurface {
-  positions(): Float64Array;
-  triangles(): Uint32Array;
-  free?(): void;
-}
-
-export interface SurfaceDetail {
-  triangles(): Uint32Array;
-  surfaceAt(positions: Float64Array, directors: Float64Array, segment: number, t: number): Float64Array;
-  /** 1 per rebuilt-surface vertex of key k whose ray missed (filled from neighbours). */
-  keyMissed(k: number): Uint8Array;
-  readonly resolution: number;
-  free?(): void;
-}
-
-interface SurfaceApi {
-  parseSurface(bytes: Uint8Array, format: string): TriSurface;
-  buildSurfaceDetail(
-    quads: Uint32Array,
-    keyPositions: Float64Array,
-    keyDirectors: Float64Array,
-    nKeys: number,
-    surfacePositions: Float64Array,
-    surfaceVertexCounts: Uint32Array,
-    surfaceTriangles: Uint32Array,
-    surfaceTriangleCounts: Uint32Array,
-    resolution: number,
-  ): SurfaceDetail;
-}
+/** The core's elevation maps over a shell mesh (`triangles()`, `surfaceAt(…)`, `keyMissed(k)`, `resolution`). */
+export type SurfaceDetail = core.SurfaceDetail;
 
 /** A fine surface as plain arrays (positions x, y, z per vertex; three indices per triangle). */
 export interface Mesh3 {
@@ -49,16 +22,6 @@ let ready: Promise<unknown> | null = null;
 export function loadCore(): Promise<unknown> {
   ready ??= init({ module_or_path: wasmUrl });
   return ready;
-}
-
-function api(): Partial<SurfaceApi> {
-  return core as unknown as Partial<SurfaceApi>;
-}
-
-/** True when this build of the core has the surface API (parse + detail). */
-export function hasSurfaceApi(): boolean {
-  const a = api();
-  return typeof a.parseSurface === 'function' && typeof a.buildSurfaceDetail === 'function';
 }
 
 export function formatOf(name: string): SurfaceFormat | null {
@@ -75,13 +38,11 @@ export function errorText(e: unknown): string {
 
 /** Parse a surface file with the core; throws the core's error. */
 export function parseSurface(bytes: Uint8Array, format: SurfaceFormat): Mesh3 {
-  const a = api();
-  if (typeof a.parseSurface !== 'function') throw new Error('this build of the core cannot read surface files yet (no parseSurface)');
-  const s = a.parseSurface(bytes, format);
+  const s = core.parseSurface(bytes, format);
   try {
     return { positions: s.positions(), triangles: s.triangles() };
   } finally {
-    s.free?.();
+    s.free();
   }
 }
 
@@ -97,8 +58,6 @@ export function buildDetail(
   surfaces: Mesh3[],
   resolution: number,
 ): SurfaceDetail {
-  const a = api();
-  if (typeof a.buildSurfaceDetail !== 'function') throw new Error('this build of the core has no buildSurfaceDetail');
   let nv = 0;
   let nt = 0;
   for (const s of surfaces) ((nv += s.positions.length), (nt += s.triangles.length));
@@ -116,7 +75,7 @@ export function buildDetail(
     vc[i] = s.positions.length / 3;
     tc[i] = s.triangles.length / 3;
   });
-  return a.buildSurfaceDetail(quads, keyPositions, keyDirectors, nKeys, pos, vc, tri, tc, resolution);
+  return core.buildSurfaceDetail(quads, keyPositions, keyDirectors, nKeys, pos, vc, tri, tc, resolution);
 }
 
 /** Segment and t of frame f with `steps` per key segment (last frame: last segment, t = 1). */
