@@ -246,6 +246,7 @@ test('errors: a bad problem file and a bad surface file are named; cancel stops 
   ]);
   await expect(page.locator('#status')).toHaveAttribute('data-state', 'error');
   await expect(page.locator('#status')).toContainText('a.obj');
+  expect((await page.evaluate(() => window.__view3d.error))?.code).toMatch(/surface/);
   const twoD = { format: 'actual-morph/problem', version: 1, quads: [[0, 1, 2, 3]], keys: [[[0, 0], [1, 0], [1, 1], [0, 1]], [[0, 0], [1, 0], [1, 1], [0, 1]]] };
   await page.setInputFiles('#open-file', { name: 'flat.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify(twoD)) });
   await expect(page.locator('#status')).toContainText('"dim": 3');

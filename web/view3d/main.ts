@@ -410,7 +410,9 @@ function parseNamed(bytes: Uint8Array, name: string, format: S.SurfaceFormat): S
   try {
     return S.parseSurface(bytes, format);
   } catch (e) {
-    throw Object.assign(new Error(`${name}: ${S.errorText(e)}`), { code: 'bad-surface' });
+    // Keep the core's code (malformed-surface, empty-surface, …); the name says which file.
+    const code = (e as { code?: unknown } | null)?.code;
+    throw Object.assign(new Error(`${name}: ${e instanceof Error ? e.message : String(e)}`), { code: typeof code === 'string' ? code : 'bad-surface' });
   }
 }
 
