@@ -15,7 +15,8 @@
 //!   54-quad cube-sphere, nodes projected radially onto each head. Each head is an
 //!   implicit surface (smooth unions of ellipsoids and capsules: cranium, jaw, chin,
 //!   cheekbones, brow, nose, lips, ears, neck; eye sockets carved out) meshed as a
-//!   radial height field over a 40×40-per-face cube-sphere (19 200 triangles).
+//!   radial height field over a 40×40-per-face cube-sphere (19 200 triangles). The
+//!   second head is also turned by 70° about the vertical axis.
 //!
 //! The example then builds the elevation maps at k = 16 and prints timings, misses and
 //! the Hausdorff distance between each rebuilt key and its fine surface.
@@ -586,7 +587,7 @@ fn head_surface(h: &Head, m: usize) -> TriSurface {
 
 fn heads() -> Demo {
     let (quads, dirs) = cube_sphere(3);
-    let mut keys = Vec::new();
+    let mut keys: Vec<Vec<f64>> = Vec::new();
     let mut surfaces = Vec::new();
     for h in [man(), woman()] {
         keys.push(
@@ -600,7 +601,25 @@ fn heads() -> Demo {
         );
         surfaces.push(head_surface(&h, 40));
     }
+    // The second head also turns 70° about the vertical (y) axis: the linear blend cuts
+    // the chord and shrinks the head half-way, the least-energy path turns it.
+    rotate_y(&mut keys[1], HEAD_TURN);
+    rotate_y(&mut surfaces[1].positions, HEAD_TURN);
     (quads, keys, surfaces, 0.06)
+}
+
+/// How far the second head is turned, in radians.
+const HEAD_TURN: f64 = 70.0 * PI / 180.0;
+
+/// Rotate points (x, y, z back to back) by `angle` about the vertical axis through
+/// `HEAD_CENTRE`.
+fn rotate_y(p: &mut [f64], angle: f64) {
+    let (c, s) = (angle.cos(), angle.sin());
+    for q in p.chunks_exact_mut(3) {
+        let (x, z) = (q[0] - HEAD_CENTRE[0], q[2] - HEAD_CENTRE[2]);
+        q[0] = HEAD_CENTRE[0] + c * x + s * z;
+        q[2] = HEAD_CENTRE[2] - s * x + c * z;
+    }
 }
 
 // ---- main ---------------------------------------------------------------------------------
