@@ -144,8 +144,24 @@ test('heads: the head pair solves in the worker with a finite U and no inverted 
   recordTiming('view3d: elevation maps, heads (ms)', d.timings.detailMs);
   expect(Number.isFinite(d.energy!)).toBe(true);
   expect(d.invertedCount).toBe(0);
+  // The second head is turned by 70°: turning is nearly free, the linear blend's chord
+  // is not.
+  expect(d.energy!).toBeLessThan(0.2 * d.linearEnergy!);
   await page.keyboard.press('End');
   await page.screenshot({ path: `${ARTIFACTS}/view3d-heads-last.png` });
+  // Half-way, the linear blend's head has shrunk; the least-energy one has not.
+  await page.locator('[data-mode=compare]').click();
+  await expect(page.locator('#view-linear')).toBeVisible();
+  await page.evaluate((n) => {
+    const s = document.querySelector<HTMLInputElement>('#scrub')!;
+    s.value = String(Math.round(n / 2));
+    s.dispatchEvent(new Event('input'));
+  }, d.nFrames - 1);
+  const phys = await mask(page, '#host-solve canvas');
+  const lin = await mask(page, '#host-linear canvas');
+  recordTiming('view3d: heads half-way silhouette pixels (physics, linear)', [phys.on.length, lin.on.length]);
+  expect(phys.on.length).toBeGreaterThan(1.05 * lin.on.length);
+  await page.screenshot({ path: `${ARTIFACTS}/view3d-heads-compare.png` });
   expectNoProblems(problems);
 });
 
