@@ -14,6 +14,7 @@ import type { PathResult, SolveReport } from './solver/protocol';
 import { download, readText } from './ui/files';
 import { barLengthDeviation } from './ui/bar-length';
 import { CompareViews } from './ui/compare';
+import { demoButtons } from './ui/demo-buttons';
 import { bindExports } from './ui/exports';
 import { $, Panel, drawLegend, ladderFrames } from './ui/panel';
 import { fmt } from './ui/plots';
@@ -562,17 +563,7 @@ function autosave(): void {
 }
 
 function bindControls(): void {
-  const nav = $('.demos');
-  for (const d of DEMOS) {
-    const b = document.createElement('button');
-    b.type = 'button';
-    b.dataset.demo = d.id;
-    b.textContent = d.label;
-    b.title = d.title;
-    b.setAttribute('aria-pressed', 'false');
-    b.addEventListener('click', () => loadDemo(d.id));
-    nav.appendChild(b);
-  }
+  demoButtons($('.demos'), DEMOS, (d) => loadDemo(d.id));
   for (const b of document.querySelectorAll<HTMLButtonElement>('[data-mode]')) b.addEventListener('click', () => setMode(b.dataset.mode as Mode));
   $('#play').addEventListener('click', () => pb.toggle());
   $('#prev').addEventListener('click', () => pb.step(-1));

@@ -9,6 +9,7 @@ import { Playback, type LoopMode } from '../playback/clock';
 import { bindKeys } from '../playback/keyboard';
 import { SolverClient, isSolverError } from '../solver/client';
 import type { PathResult, ProgressInfo } from '../solver/protocol';
+import { demoButtons } from '../ui/demo-buttons';
 import { download } from '../ui/files';
 import { drawStepPlot, fmt, reportTable } from '../ui/plots';
 import { FineMesh, PatchMesh, boxOf } from './meshes';
@@ -688,17 +689,7 @@ function markDemo(id: string | null): void {
   document.querySelectorAll<HTMLButtonElement>('[data-demo]').forEach((b) => b.setAttribute('aria-pressed', String(b.dataset.demo === id)));
 }
 
-const demoNav = $('#demos');
-for (const d of DEMOS) {
-  const b = document.createElement('button');
-  b.type = 'button';
-  b.dataset.demo = d.id;
-  b.textContent = d.label;
-  b.title = d.title;
-  b.setAttribute('aria-pressed', 'false');
-  b.addEventListener('click', () => void loadDemo(d));
-  demoNav.appendChild(b);
-}
+demoButtons($('#demos'), DEMOS, (d) => void loadDemo(d));
 
 document.querySelectorAll<HTMLButtonElement>('[data-mode]').forEach((b) => b.addEventListener('click', () => setMode(b.dataset.mode as Mode)));
 showDetail.addEventListener('change', () => drawFrame(pb.frame));

@@ -278,20 +278,8 @@ impl DetailModel {
     /// Elevations blended in key segment `segment` (keys `segment`, `segment + 1`) at
     /// t ∈ [0, 1]: (1 − t)·map_k + t·map_(k+1). With a single key, segment 0 is that key.
     pub fn blend(&self, segment: usize, t: f64) -> Result<Vec<f64>, MorphError> {
-        if !(0.0..=1.0).contains(&t) {
-            return Err(MorphError::BadOption(format!("blend weight t must be in [0, 1], got {t}")));
-        }
-        if self.keys.len() == 1 && segment == 0 {
-            return Ok(self.maps[0].values.clone());
-        }
-        if segment + 1 >= self.keys.len() {
-            return Err(MorphError::BadOption(format!(
-                "key segment {segment} is out of range ({} keys)",
-                self.keys.len()
-            )));
-        }
-        let (a, b) = (&self.maps[segment].values, &self.maps[segment + 1].values);
-        Ok(a.iter().zip(b).map(|(u, v)| (1.0 - t) * u + t * v).collect())
+        let maps: Vec<&[f64]> = self.maps.iter().map(|m| &m.values[..]).collect();
+        blend_keys(&maps, segment, t)
     }
 
     /// Elevations of frame `frame` of a path with `n_frames` frames ([`frame_blend`]).
@@ -430,4 +418,21 @@ fn with_key(e: MorphError, k: usize) -> MorphError {
         }
         e => e,
     }
+}
+
+/// Elevation maps (one per key) blended in key segment `segment` at t ∈ [0, 1]:
+/// (1 − t)·map_k + t·map_(k+1); with a single key, segment 0 is that key. `BadOption` for
+/// t or the segment out of range. Shared by the 2D and the 3D ([`crate::surface`]) maps.
+pub(crate) fn blend_keys(maps: &[&[f64]], segment: usize, t: f64) -> Result<Vec<f64>, MorphError> {
+    if !(0.0..=1.0).contains(&t) {
+        return Err(MorphError::BadOption(format!("blend weight t must be in [0, 1], got {t}")));
+    }
+    if maps.len() == 1 && segment == 0 {
+        return Ok(maps[0].to_vec());
+    }
+    if segment + 1 >= maps.len() {
+        return Err(MorphError::BadOption(format!("key segment {segment} is out of range ({} keys)", maps.len())));
+    }
+    let (a, b) = (maps[segment], maps[segment + 1]);
+    Ok(a.iter().zip(b).map(|(u, v)| (1.0 - t) * u + t * v).collect())
 }

@@ -351,20 +351,8 @@ impl SurfaceModel {
     /// Elevations blended in key segment `segment` at t ∈ [0, 1]: (1 − t)·map_k +
     /// t·map_(k+1). With a single key, segment 0 is that key. `BadOption` out of range.
     pub fn blend(&self, segment: usize, t: f64) -> Result<Vec<f64>, MorphError> {
-        if !(0.0..=1.0).contains(&t) {
-            return Err(MorphError::BadOption(format!("blend weight t must be in [0, 1], got {t}")));
-        }
-        if self.keys.len() == 1 && segment == 0 {
-            return Ok(self.maps[0].values.clone());
-        }
-        if segment + 1 >= self.keys.len() {
-            return Err(MorphError::BadOption(format!(
-                "key segment {segment} is out of range ({} keys)",
-                self.keys.len()
-            )));
-        }
-        let (a, b) = (&self.maps[segment].values, &self.maps[segment + 1].values);
-        Ok(a.iter().zip(b).map(|(u, v)| (1.0 - t) * u + t * v).collect())
+        let maps: Vec<&[f64]> = self.maps.iter().map(|m| &m.values[..]).collect();
+        crate::detail::blend_keys(&maps, segment, t)
     }
 
     /// The rebuilt vertex positions (x, y, z per grid vertex) of configuration (x, d)
