@@ -210,9 +210,11 @@ impl Default for SolveOptions {
     }
 }
 
-/// Progress of a solve, reported per iteration.
+/// Progress of a solve, reported per iteration, and once more when a level ends with
+/// that level's optimum in `level_path` (frame centroids in the reported gauge), so a
+/// viewer can show the coarse path while the finer levels run.
 #[derive(Clone, Copy, Debug)]
-pub struct Progress {
+pub struct Progress<'a> {
     /// Index of the current level and the number of levels planned.
     pub level: usize,
     pub n_levels: usize,
@@ -221,6 +223,8 @@ pub struct Progress {
     pub iteration: usize,
     pub energy: f64,
     pub gradient_norm: f64,
+    /// The level's optimum, on the extra report at the end of a level; else `None`.
+    pub level_path: Option<&'a Path>,
 }
 
 /// The step counts of the ladder towards `target` steps: 2, 4, 8, … up to the largest
@@ -440,6 +444,7 @@ fn run_levels(
                 iteration: it.iteration,
                 energy: it.energy,
                 gradient_norm: it.gradient_norm,
+                level_path: None,
             })
         };
         let outcome = match opts.method {
@@ -464,6 +469,21 @@ fn run_levels(
             time_ms: now_ms() - tl,
             stop: outcome.stop,
         });
+        let mut shown = path.clone();
+        apply_centroid_gauge(mesh, &mut shown, &problem.keys, s, &problem.pins);
+        let done = Progress {
+            level: first + li,
+            n_levels,
+            steps: s,
+            frames,
+            iteration: outcome.iterations,
+            energy: outcome.energy,
+            gradient_norm: outcome.gradient_norm,
+            level_path: Some(&shown),
+        };
+        if !progress(&done) {
+            return Err(MorphError::Cancelled);
+        }
         if stop_early && !matches!(outcome.stop, StopReason::Converged | StopReason::NoUnknowns) {
             return Ok((path, reports, true));
         }

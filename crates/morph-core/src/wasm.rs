@@ -142,20 +142,28 @@ fn run_solve(
     if let Some(i) = &opts.init {
         so.init = i.parse::<Init>()?;
     }
-    solve_problem(&problem, &opts, start, progress)
+    solve_problem(&problem, &opts, start, progress, None)
 }
 
 /// Solve a problem file's text (`actual-morph/problem`, 2D or 3D; see
 /// [`crate::problem`]) with options as in [`solve`] (`steps`, `method`, `init` override
-/// the file's; material and pins come from the file).
+/// the file's; material and pins come from the file). `levelDone(steps, nFrames, frames,
+/// directors, energy)`, if given, receives each ladder level's optimum as it is found
+/// (positions as in `MorphResult.frames()`, directors empty in 2D), so a page can show
+/// the coarse path while the finer levels run; returning `false` cancels.
 #[wasm_bindgen(js_name = solveProblem)]
-pub fn solve_problem_text(text: &str, options: &str, progress: Option<Function>) -> Result<MorphResult, JsValue> {
+pub fn solve_problem_text(
+    text: &str,
+    options: &str,
+    progress: Option<Function>,
+    level_done: Option<Function>,
+) -> Result<MorphResult, JsValue> {
     let run = || -> Result<MorphResult, MorphError> {
         let (mut problem, opts) = parse_text(text, options)?;
         if let Some(s) = opts.steps {
             problem.steps = s;
         }
-        solve_problem(&problem, &opts, None, progress)
+        solve_problem(&problem, &opts, None, progress, level_done)
     };
     run().map_err(|e| js_error(&e))
 }
@@ -186,6 +194,11 @@ pub fn default_directors(quads: &Uint32Array, positions: &Float64Array, half_thi
     Float64Array::from(&crate::shell::default_directors(&quads, &p, half_thickness)[..])
 }
 
+/// Three of every six shell coordinates from `off` (0 positions, 3 directors).
+fn shell_part(coords: &[f64], off: usize) -> Vec<f64> {
+    coords.chunks_exact(6).flat_map(|c| [c[off], c[off + 1], c[off + 2]]).collect()
+}
+
 fn parse_text(text: &str, options: &str) -> Result<(Problem, Options), MorphError> {
     let opts: Options = if options.trim().is_empty() {
         Options::default()
@@ -200,6 +213,7 @@ fn solve_problem(
     opts: &Options,
     start: Option<Vec<f64>>,
     progress: Option<Function>,
+    level_done: Option<Function>,
 ) -> Result<MorphResult, MorphError> {
     let mut so = SolveOptions::default();
     if let Some(m) = &opts.method {
@@ -215,9 +229,29 @@ fn solve_problem(
         }
         so.start = Some(Path { n_nodes: problem.mesh.n_nodes, n_frames: coords.len() / m, coords });
     }
-    let mut cb = |p: &Progress| match &progress {
-        None => true,
-        Some(f) => {
+    let mut cb = |p: &Progress| match (&progress, p.level_path) {
+        (_, Some(path)) => match &level_done {
+            None => true,
+            Some(f) => {
+                let (frames, directors) = match path.node_dofs() {
+                    6 => (shell_part(&path.coords, 0), shell_part(&path.coords, 3)),
+                    _ => (path.coords.clone(), Vec::new()),
+                };
+                let args = js_sys::Array::of4(
+                    &JsValue::from(p.steps as u32),
+                    &JsValue::from(path.n_frames as u32),
+                    &Float64Array::from(&frames[..]),
+                    &Float64Array::from(&directors[..]),
+                );
+                args.push(&JsValue::from_f64(p.energy));
+                match f.apply(&JsValue::NULL, &args) {
+                    Ok(v) => v.as_bool() != Some(false),
+                    Err(_) => false,
+                }
+            }
+        },
+        (None, None) => true,
+        (Some(f), None) => {
             let args = js_sys::Array::of5(
                 &JsValue::from(p.level as u32),
                 &JsValue::from(p.n_levels as u32),
@@ -266,9 +300,8 @@ impl MorphResult {
         MorphResult { solution, metrics }
     }
 
-    /// Three of every six coordinates from `off` (0 positions, 3 directors).
     fn shell_part(&self, off: usize) -> Vec<f64> {
-        self.solution.path.coords.chunks_exact(6).flat_map(|c| [c[off], c[off + 1], c[off + 2]]).collect()
+        shell_part(&self.solution.path.coords, off)
     }
 }
 

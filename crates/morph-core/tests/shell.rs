@@ -304,8 +304,19 @@ fn the_3d_problem_file_reads_writes_and_names_its_errors() {
 fn a_3d_path_solves_with_newton_below_the_linear_blend() {
     let p = Problem::from_json(&saddle_problem_json(false)).unwrap();
     let (lam, mu) = p.material.lame_3d();
-    let sol = solve(&p, &SolveOptions::default(), &mut |_| true).unwrap();
+    let mut levels = Vec::new();
+    let sol = solve(&p, &SolveOptions::default(), &mut |pr| {
+        if let Some(path) = pr.level_path {
+            levels.push((pr.steps, path.clone()));
+        }
+        true
+    })
+    .unwrap();
     assert!(sol.report.converged, "{:?}", sol.report);
+    // Each level's optimum is reported as it is found; the last is the solution.
+    assert_eq!(levels.iter().map(|l| l.0).collect::<Vec<_>>(), [2, 4, 8]);
+    assert_eq!(levels.iter().map(|l| l.1.n_frames).collect::<Vec<_>>(), [3, 5, 9]);
+    assert_eq!(levels[2].1, sol.path);
     let lin = linear_path(&p.keys, p.steps, 6);
     let u_lin = path_energy(&p.mesh, lam, mu, &lin.coords, lin.n_frames).unwrap();
     assert!(sol.energy < u_lin && sol.energy > 0.0, "U {} vs linear {u_lin}", sol.energy);

@@ -175,7 +175,20 @@ fn arc_problem() -> String {
 fn solves_a_3d_shell_problem_file() {
     use morph_core::wasm::{baseline_problem_text, default_directors, solve_problem_text};
     let text = arc_problem();
-    let res = solve_problem_text(&text, "", None).unwrap();
+    let level_done = js_sys::Function::new_with_args(
+        "steps, n, f, d, e",
+        "(globalThis.__lv = globalThis.__lv || []).push([steps, n, f.length, d.length, e]); return true;",
+    );
+    let res = solve_problem_text(&text, "", None, Some(level_done)).unwrap();
+    // Each ladder level's optimum came out as it was found: 2, 4 and 8 steps.
+    let lv = js_sys::Array::from(&Reflect::get(&js_sys::global(), &JsValue::from_str("__lv")).unwrap());
+    let seen: Vec<Vec<f64>> =
+        lv.iter().map(|v| js_sys::Array::from(&v).iter().map(|x| x.as_f64().unwrap()).collect()).collect();
+    assert_eq!(seen.len(), 3);
+    for (row, steps) in seen.iter().zip([2.0, 4.0, 8.0]) {
+        assert_eq!(&row[..4], &[steps, steps + 1.0, (steps + 1.0) * 27.0, (steps + 1.0) * 27.0]);
+    }
+    assert!((seen[2][4] - res.energy()).abs() <= 1e-12 * res.energy());
     assert_eq!(res.dim(), 3);
     assert_eq!(res.n_frames(), 9);
     assert_eq!(res.frames().length(), 9 * 9 * 3);
@@ -194,6 +207,6 @@ fn solves_a_3d_shell_problem_file() {
     assert_eq!(path["dim"], 3);
     assert_eq!(path["directors"].as_array().unwrap().len(), 9);
     // A 2D-only option is a named error.
-    let err = solve_problem_text(&text, r#"{"init":"arap"}"#, None).err().unwrap();
+    let err = solve_problem_text(&text, r#"{"init":"arap"}"#, None, None).err().unwrap();
     assert_eq!(Reflect::get(&err, &JsValue::from_str("code")).unwrap().as_string().unwrap(), "bad-option");
 }
