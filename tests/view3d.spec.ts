@@ -65,8 +65,60 @@ test('disk → vase: solved in the worker, U shown, plays; the last frame looks 
   await page.goto('/view3d.html?demo=vase');
   await worker;
   await expect(page.locator('[data-demo=vase]')).toHaveAttribute('aria-pressed', 'true');
+  // While it solves: a coarse ladder level's path plays (its own frame count), labelled.
+  // The drawn frame must change under one and the same level, before the final result.
+  await page.waitForFunction(
+    () => {
+      const d = window.__view3d;
+      const p = d.preview;
+      if (!p || p.cancelled || d.solves > 0 || p.nFrames >= 65) return false;
+      const w = window as unknown as { __seen?: { steps: number; frame: number } };
+      if (w.__seen?.steps !== p.steps) {
+        w.__seen = { steps: p.steps, frame: d.frame };
+        return false;
+      }
+      return d.frame !== w.__seen.frame;
+    },
+    null,
+    { polling: 50, timeout: 40_000 },
+  );
+  const during = await page.evaluate(() => ({
+    solves: window.__view3d.solves,
+    preview: window.__view3d.preview,
+    frame: window.__view3d.frame,
+    pill: document.querySelector('#loading-text')?.textContent ?? '',
+    pillShown: !(document.querySelector<HTMLElement>('#loading')?.hidden ?? true),
+    label: document.querySelector('#frame-label')?.textContent ?? '',
+    playing: document.body.dataset.playing,
+  }));
+  // A still of the preview's middle frame (paused, so the canvas has caught up), then play on.
+  await page.locator('#play').click();
+  await page.evaluate(() => {
+    const s = document.querySelector<HTMLInputElement>('#scrub')!;
+    s.value = String(Math.round(Number(s.max) / 2));
+    s.dispatchEvent(new Event('input'));
+  });
+  await frames(page);
+  await page.screenshot({ path: `${ARTIFACTS}/view3d-vase-preview.png` });
+  await page.locator('#play').click();
+  recordTiming('view3d: vase preview seen (steps, frames, level)', [during.preview?.steps, during.preview?.nFrames, during.preview?.level]);
+  expect(during.solves).toBe(0);
+  const pv = during.preview!;
+  expect(pv.nFrames).toBeLessThan(65);
+  expect(pv.nFrames).toBe(pv.steps + 1); // two keys: steps + 1 frames
+  expect(pv.level).toBeGreaterThanOrEqual(1);
+  expect(pv.level).toBeLessThan(pv.nLevels);
+  expect(pv.fine).toBe(true); // the detailed surface, rebuilt per frame
+  expect(during.playing).toBe('true');
+  expect(during.pillShown).toBe(true);
+  expect(during.pill).toMatch(new RegExp(`^Preview: ladder level ${pv.level}/${pv.nLevels} \\(${pv.nFrames} frames, U = [0-9.e+-]+\\) — solving`));
+  expect(during.label).toMatch(new RegExp(`^\\d+ / ${pv.nFrames - 1}$`));
   await solved3(page);
+  expect(await page.evaluate(() => window.__view3d.preview)).toBeNull();
+  await expect(page.locator('#loading')).toBeHidden();
   const d = await page.evaluate(() => ({ ...window.__view3d }));
+  expect(d.nFrames).toBe(65);
+  await expect(page.locator('#frame-label')).toHaveText(/ \/ 64$/);
   recordTiming('view3d: vase solve (worker ms)', d.timings.solveWorkerMs);
   recordTiming('view3d: vase demo, page open → solved (ms)', Date.now() - t0);
   recordTiming('view3d: vase U (physics, linear blend)', [d.energy, d.linearEnergy]);
@@ -281,10 +333,22 @@ test('errors: a bad problem file and a bad surface file are named; cancel stops 
   await page.locator('[data-demo=vase]').click();
   await expect(page.locator('#cancel')).toBeEnabled();
   await page.locator('#cancel').click();
-  await expect(page.locator('#status')).toHaveText('Cancelled.');
+  await expect(page.locator('#status')).toHaveText(/^Cancelled\./);
   await expect(page.locator('#solve')).toBeEnabled();
-  await page.locator('#solve').click();
+  // Cancel after a ladder level has come: its coarse path stays, said to be unfinished
+  // (64 steps: the finer levels take long enough to cancel in between).
+  await page.locator('#steps').selectOption('64');
+  await page.waitForFunction(() => (window.__view3d.preview?.nFrames ?? 0) > 0, null, { timeout: 30_000 });
+  await page.locator('#cancel').click();
+  await expect(page.locator('#status')).toContainText('Cancelled. Shown: the unfinished coarse path of ladder level');
+  const kept = await page.evaluate(() => window.__view3d.preview);
+  expect(kept?.cancelled).toBe(true);
+  expect(kept!.nFrames).toBeLessThan(65);
+  await expect(page.locator('#frame-label')).toHaveText(new RegExp(` / ${kept!.nFrames - 1}$`));
+  expect(await page.evaluate(() => window.__view3d.solves)).toBe(1);
+  await page.locator('#steps').selectOption('8');
   await solved3(page, 2);
+  expect(await page.evaluate(() => window.__view3d.preview)).toBeNull();
   await expect(page.locator('#status')).toHaveAttribute('data-state', 'ready');
   expectNoProblems(problems);
 });

@@ -8,7 +8,7 @@
 //   pending is restarted; the requests in flight reject with `worker-crashed`/`worker-hung`.
 // - Replies to ids that are no longer pending are dropped.
 import type { Problem, SolveOptions } from './problem';
-import type { ErrorWhere, ProblemText, PathResult, ProgressInfo, Request, Response, SolveRequest } from './protocol';
+import type { ErrorWhere, LevelInfo, ProblemText, PathResult, ProgressInfo, Request, Response, SolveRequest } from './protocol';
 
 export interface VersionInfo {
   version: string;
@@ -45,6 +45,7 @@ type Pending = {
   resolve: (r: Response) => void;
   reject: (e: Error) => void;
   onProgress?: (p: ProgressInfo) => void;
+  onLevel?: (l: LevelInfo) => void;
 };
 
 export interface ClientOptions {
@@ -117,14 +118,19 @@ export class SolverClient {
 
   /**
    * Solve a problem file's text (the 3D page's problems); supersedes and cancels like
-   * `solve`.
+   * `solve`. `onLevel` receives each ladder level's path as soon as it is found (the
+   * arrays are the caller's), before the result.
    */
-  async solveText(problem: ProblemText, onProgress?: (p: ProgressInfo) => void): Promise<PathResult> {
+  async solveText(
+    problem: ProblemText,
+    onProgress?: (p: ProgressInfo) => void,
+    onLevel?: (l: LevelInfo) => void,
+  ): Promise<PathResult> {
     if (this.solveId !== null) this.abortSolve('superseded', 'a newer solve replaced this one');
     const id = this.nextId++;
     this.solveId = id;
     try {
-      const r = await this.request({ type: 'solveText', id, problem }, onProgress);
+      const r = await this.request({ type: 'solveText', id, problem }, onProgress, onLevel);
       if (r.type !== 'result') throw new Error(`unexpected reply ${r.type}`);
       return toResult(r);
     } finally {
@@ -223,11 +229,12 @@ export class SolverClient {
     } else this.worker.postMessage(req);
   }
 
-  private request(req: Request, onProgress?: (p: ProgressInfo) => void): Promise<Response> {
+  private request(req: Request, onProgress?: (p: ProgressInfo) => void, onLevel?: (l: LevelInfo) => void): Promise<Response> {
     if (this.disposed) return Promise.reject(new SolverError('solver disposed', 'disposed'));
     return new Promise<Response>((resolve, reject) => {
       const p: Pending = { req, resolve, reject };
       if (onProgress) p.onProgress = onProgress;
+      if (onLevel) p.onLevel = onLevel;
       if (this.pending.size === 0) this.lastHeard = performance.now();
       this.pending.set(req.id, p);
       this.send(req);
@@ -244,6 +251,11 @@ export class SolverClient {
     if (!p) return; // stale reply
     if (msg.type === 'progress') {
       p.onProgress?.(msg);
+      return;
+    }
+    if (msg.type === 'level') {
+      const { type: _type, id: _id, ...level } = msg;
+      p.onLevel?.(level);
       return;
     }
     this.pending.delete(msg.id);

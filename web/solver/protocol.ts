@@ -100,6 +100,23 @@ export interface ProgressInfo {
   energy: number;
 }
 
+/**
+ * One ladder level's optimum, sent while a `solveText` solve goes on (the core's
+ * `levelDone`): at most one per level (2, 4, 8, … steps), the last one just before the
+ * result. Its arrays are transferred.
+ */
+export interface LevelInfo {
+  /** Steps per key segment at this level. */
+  steps: number;
+  nFrames: number;
+  /** nFrames × nNodes × dim (positions in 3D), frame-major. */
+  frames: Float64Array;
+  /** 3D: nFrames × nNodes × 3 directors; empty in 2D. */
+  directors: Float64Array;
+  /** U of this level's path. */
+  energy: number;
+}
+
 /** Where a rejected mesh is wrong, as far as the core knows. */
 export interface ErrorWhere {
   quad?: number;
@@ -112,6 +129,7 @@ export type Response =
   | { type: 'version'; id: number; version: string; scope: string }
   | { type: 'valid'; id: number }
   | ({ type: 'progress'; id: number } & ProgressInfo)
+  | ({ type: 'level'; id: number } & LevelInfo)
   | ({ type: 'result'; id: number } & PathResult)
   | ({
       type: 'error';

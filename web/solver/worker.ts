@@ -76,6 +76,29 @@ function throttledProgress(id: number) {
   };
 }
 
+/** A typed array's own buffer to transfer, or a copy's when it is a view into a larger one. */
+function own(a: Float64Array): Float64Array {
+  return a.byteOffset === 0 && a.byteLength === a.buffer.byteLength && a.buffer instanceof ArrayBuffer ? a : a.slice();
+}
+
+/**
+ * The core's `levelDone` for request `id`: posts each ladder level's path (transferred).
+ * Always returns true: the core would take a throw or `false` as cancel, and a preview
+ * that cannot be sent must not stop the solve.
+ */
+function levelPoster(id: number) {
+  return (steps: number, nFrames: number, frames: Float64Array, directors: Float64Array, energy: number): boolean => {
+    try {
+      const f = own(frames);
+      const d = own(directors);
+      post({ type: 'level', id, steps, nFrames, frames: f, directors: d, energy }, [f.buffer as ArrayBuffer, d.buffer as ArrayBuffer]);
+    } catch {
+      // No preview for this level; the result still comes.
+    }
+    return true;
+  };
+}
+
 function handle(req: Request): void {
   switch (req.type) {
     case 'version':
@@ -99,7 +122,7 @@ function handle(req: Request): void {
     }
     case 'solveText': {
       const t0 = performance.now();
-      const r = core.solveProblem(req.problem.text, req.problem.optionsJson, throttledProgress(req.id));
+      const r = core.solveProblem(req.problem.text, req.problem.optionsJson, throttledProgress(req.id), levelPoster(req.id));
       sendResult(req.id, collect(r, 'solve', performance.now() - t0));
       return;
     }

@@ -8,7 +8,7 @@ import * as THREE from 'three';
 import { Playback, type LoopMode } from '../playback/clock';
 import { bindKeys } from '../playback/keyboard';
 import { SolverClient, isSolverError } from '../solver/client';
-import type { PathResult, ProgressInfo } from '../solver/protocol';
+import type { LevelInfo, PathResult, ProgressInfo } from '../solver/protocol';
 import { demoButtons } from '../ui/demo-buttons';
 import { download } from '../ui/files';
 import { drawStepPlot, fmt, reportTable } from '../ui/plots';
@@ -40,9 +40,32 @@ interface Solved {
   steps: number;
 }
 
+/**
+ * The latest ladder level's path of the solve in flight (the core's `levelDone`), drawn
+ * and played until the final result replaces it; kept, marked cancelled, after Cancel.
+ */
+interface Preview {
+  problem: Problem3;
+  /** Steps per key segment at this level. */
+  steps: number;
+  nFrames: number;
+  nNodes: number;
+  frames: Float64Array;
+  directors: Float64Array;
+  energy: number;
+  /** 1-based level and the ladder's length (0: not known yet). */
+  level: number;
+  nLevels: number;
+  cancelled: boolean;
+}
+
 interface View3dDebug {
   demo: string | null;
   solves: number;
+  /** The preview on screen (a ladder level's path while solving, or after Cancel), or null. */
+  preview: { steps: number; nFrames: number; level: number; nLevels: number; energy: number; cancelled: boolean; fine: boolean } | null;
+  /** Ladder-level previews received since the page opened. */
+  previews: number;
   frame: number;
   nFrames: number;
   energy: number | null;
@@ -106,6 +129,8 @@ const DEMOS: Demo3[] = Object.keys(FILES)
 const debug: View3dDebug = {
   demo: null,
   solves: 0,
+  preview: null,
+  previews: 0,
   frame: 0,
   nFrames: 0,
   energy: null,
@@ -145,6 +170,10 @@ pb.mode = 'pingpong';
 let mode: Mode = 'view';
 let loaded: Loaded | null = null;
 let solved: Solved | null = null;
+let preview: Preview | null = null;
+/** The solve in flight: its last progress and how many levels it has reported. */
+let lastProgress: ProgressInfo | null = null;
+let levelsSeen = 0;
 let keyShown: number | null = null;
 let up = new THREE.Vector3(0, 1, 0);
 let loadGen = 0;
@@ -253,19 +282,43 @@ function quadArray(p: Problem3): Uint32Array {
 
 /** The fine surface of a path's frame f, rebuilt by the core (null without detail). */
 function fineAt(s: Solved, r: PathResult, f: number): { tris: Uint32Array; pos: Float64Array } | null {
-  if (!s.detail || !r.directors) return null;
-  const n = r.nNodes * 3;
-  const { segment, t } = S.segmentOf(f, s.steps, r.nFrames);
+  if (!s.detail || !r.directors || !detailTris) return null;
+  const out = fineOf(s.detail, detailTris, s.steps, r.nNodes, r.nFrames, r.frames, r.directors, f);
+  if (!out) s.detail = null;
+  return out;
+}
+
+/** `surfaceAt` of frame f of a path with `steps` per key segment; null (and the error shown) when the core refuses. */
+function fineOf(
+  detail: S.SurfaceDetail,
+  tris: Uint32Array,
+  steps: number,
+  nNodes: number,
+  nFrames: number,
+  frames: Float64Array,
+  directors: Float64Array,
+  f: number,
+): { tris: Uint32Array; pos: Float64Array } | null {
+  const n = nNodes * 3;
+  const { segment, t } = S.segmentOf(f, steps, nFrames);
   const t0 = performance.now();
   try {
-    const pos = s.detail.surfaceAt(r.frames.subarray(f * n, (f + 1) * n), r.directors.subarray(f * n, (f + 1) * n), segment, t);
+    const pos = detail.surfaceAt(frames.subarray(f * n, (f + 1) * n), directors.subarray(f * n, (f + 1) * n), segment, t);
     debug.timings.surfaceAtMs = performance.now() - t0;
-    return { tris: detailTris!, pos };
+    return { tris, pos };
   } catch (e) {
     fail('Rebuilding the surface', e);
-    s.detail = null;
     return null;
   }
+}
+
+/** The preview's fine surface at frame f: the loaded problem's elevation maps, once built. */
+function previewFine(p: Preview, f: number): { tris: Uint32Array; pos: Float64Array } | null {
+  const d = loaded?.problem === p.problem ? loaded.detail : undefined;
+  if (!d?.model || !d.tris || p.directors.length !== p.frames.length) return null;
+  const out = fineOf(d.model, d.tris, p.steps, p.nNodes, p.nFrames, p.frames, p.directors, f);
+  if (!out) d.model = null;
+  return out;
 }
 let detailTris: Uint32Array | null = null;
 
@@ -277,6 +330,12 @@ function drawFrame(f: number): void {
     const p = loaded.problem;
     const s = loaded.surfaces[keyShown];
     shapeSolve.show(quadArray(p), nNodes(p), keyFlat(p, keyShown), 0, s ? { tris: s.triangles, pos: s.positions } : null);
+  } else if (preview) {
+    const p = preview;
+    const fp = Math.min(f, p.nFrames - 1);
+    const fine = previewFine(p, fp);
+    if (debug.preview) debug.preview.fine = !!fine;
+    shapeSolve.show(quadArray(p.problem), p.nNodes, p.frames, fp * p.nNodes * 3, fine);
   } else if (solved) {
     const s = solved;
     const q = quadArray(s.problem);
@@ -290,7 +349,7 @@ function drawFrame(f: number): void {
     const s0 = loaded.surfaces[0];
     shapeSolve.show(quadArray(p), nNodes(p), keyFlat(p, 0), 0, s0 ? { tris: s0.triangles, pos: s0.positions } : null);
   }
-  if (solved) drawStepPlot(plot, plotSeries(), f - 1);
+  if (solved && !preview) drawStepPlot(plot, plotSeries(), f - 1);
 }
 
 function plotSeries(): { label: string; values: ArrayLike<number>; colour: string }[] {
@@ -461,6 +520,7 @@ async function setLoaded(l: Loaded): Promise<void> {
   solveBtn.disabled = !l.problem;
   ladder(0, 0);
   solved = null;
+  clearPreview();
   detailTris = null;
   debug.energy = debug.linearEnergy = debug.invertedCount = null;
   debug.timings = { ...(debug.timings.loadMs !== undefined ? { loadMs: debug.timings.loadMs } : {}) };
@@ -515,10 +575,70 @@ function ladder(n: number, active: number): void {
 }
 
 function onProgress(p: ProgressInfo): void {
+  lastProgress = p;
   ladder(p.nLevels, p.level);
   const text = `Solving: level ${p.level + 1}/${p.nLevels}, ${p.frames} frames, iteration ${p.iteration}, U = ${fmt(p.energy, 4)}`;
   setStatus(text, 'solving');
-  setLoading(text);
+  setLoading(preview ? previewPill(preview) : text);
+}
+
+function previewLabel(p: Preview): string {
+  return `ladder level ${p.level}/${p.nLevels || '?'} (${p.nFrames} frames, U = ${fmt(p.energy, 4)})`;
+}
+
+/** The pill over the view while a preview plays: which level it is, and what is being solved now. */
+function previewPill(p: Preview): string {
+  const next = lastProgress && lastProgress.level + 1 > p.level ? ` level ${lastProgress.level + 1}/${lastProgress.nLevels}` : '';
+  return `Preview: ${previewLabel(p)} — solving${next}…`;
+}
+
+/** A ladder level's path arrived: draw and play it (its own frame count) until the result replaces it. */
+function onLevel(l: LevelInfo, problem: Problem3): void {
+  levelsSeen++;
+  const n = nNodes(problem);
+  if (l.nFrames < 1 || l.frames.length !== l.nFrames * n * 3) return; // not a shell path of this mesh
+  preview = {
+    problem,
+    steps: l.steps,
+    nFrames: l.nFrames,
+    nNodes: n,
+    frames: l.frames,
+    directors: l.directors,
+    energy: l.energy,
+    level: levelsSeen,
+    nLevels: lastProgress?.nLevels ?? 0,
+    cancelled: false,
+  };
+  debug.previews++;
+  syncPreviewDebug();
+  keyShown = null;
+  setLoading(previewPill(preview));
+  $('#u-solve').textContent = `preview, level ${preview.level}: U = ${fmt(l.energy, 4)}`;
+  setPathFrames(l.nFrames);
+  // Play from the solve's first level on; later levels keep the user's pause and place.
+  if (levelsSeen === 1 && mode !== 'pick') pb.play();
+}
+
+function syncPreviewDebug(): void {
+  const p = preview;
+  debug.preview = p && { steps: p.steps, nFrames: p.nFrames, level: p.level, nLevels: p.nLevels, energy: p.energy, cancelled: p.cancelled, fine: debug.preview?.fine ?? false };
+}
+
+/** Playback and scrub over n frames (redraws). */
+function setPathFrames(n: number): void {
+  scrub.max = String(Math.max(0, n - 1));
+  pb.setFrames(n);
+}
+
+/** Drop the preview (the view goes back to the solved path, or the keys). */
+function clearPreview(): void {
+  lastProgress = null;
+  levelsSeen = 0;
+  if (!preview) return;
+  preview = null;
+  syncPreviewDebug();
+  setPathFrames(solved ? solved.result.nFrames : 1);
+  $('#u-solve').textContent = solved ? `U = ${fmt(solved.result.energy, 4)}` : '';
 }
 
 async function solve(): Promise<void> {
@@ -530,6 +650,7 @@ async function solve(): Promise<void> {
   const text = toProblemText(problem, steps);
   solveBtn.disabled = true;
   cancelBtn.disabled = false;
+  clearPreview();
   ladder(0, 0);
   setStatus('Solving…', 'solving');
   setLoading(`Solving ${l.label} in the worker…`);
@@ -539,7 +660,9 @@ async function solve(): Promise<void> {
     () => null,
   );
   try {
-    const r = await client.solveText(text, onProgress);
+    const r = await client.solveText(text, onProgress, (lv) => {
+      if (gen === solveGen) onLevel(lv, problem);
+    });
     if (gen !== solveGen) return;
     debug.timings.solveRoundTripMs = performance.now() - t0;
     debug.timings.solveWorkerMs = r.workerMs;
@@ -572,6 +695,8 @@ async function solve(): Promise<void> {
       detailNote(l.detail.note);
     }
     debug.detail = !!solved.detail;
+    preview = null;
+    syncPreviewDebug();
     setLoading(null);
     const converged = r.report.converged ? '' : ' (not converged: the best path found)';
     setStatus(`Solved in ${(r.workerMs / 1000).toFixed(2)} s: U = ${fmt(r.energy, 4)}${converged}`, r.report.converged ? 'ready' : 'error');
@@ -585,11 +710,12 @@ async function solve(): Promise<void> {
     if (mode !== 'pick') pb.play();
   } catch (e) {
     if (gen !== solveGen) return;
-    if (isSolverError(e, 'cancelled')) {
-      setStatus('Cancelled.', 'idle');
-      setLoading(null);
-    } else if (isSolverError(e, 'superseded')) return;
-    else fail('The solve failed', e);
+    if (isSolverError(e, 'cancelled')) cancelled();
+    else if (isSolverError(e, 'superseded')) return;
+    else {
+      clearPreview();
+      fail('The solve failed', e);
+    }
   } finally {
     if (gen === solveGen) {
       solveBtn.disabled = false;
@@ -696,11 +822,21 @@ showDetail.addEventListener('change', () => drawFrame(pb.frame));
 showMesh.addEventListener('change', () => drawFrame(pb.frame));
 solveBtn.addEventListener('click', () => void solve());
 stepsSel.addEventListener('change', () => void solve());
+/** After Cancel: the last preview stays on screen, said to be an unfinished coarse level. */
+function cancelled(): void {
+  setLoading(null);
+  if (!preview) return setStatus('Cancelled.', 'idle');
+  preview.cancelled = true;
+  syncPreviewDebug();
+  const text = `Cancelled. Shown: the unfinished coarse path of ${previewLabel(preview)}, not the solved morph.`;
+  setStatus(text, 'idle');
+  banner(text, 'info');
+  $('#u-solve').textContent = `cancelled preview, level ${preview.level}: U = ${fmt(preview.energy, 4)}`;
+}
 cancelBtn.addEventListener('click', () => {
   if (client.cancel()) {
     solveGen++;
-    setStatus('Cancelled.', 'idle');
-    setLoading(null);
+    cancelled();
     solveBtn.disabled = false;
     cancelBtn.disabled = true;
   }
@@ -719,7 +855,27 @@ fileInput.addEventListener('change', () => {
   if (files.length) void openFiles(files);
 });
 
-pb.onFrame = (f) => drawFrame(f);
+/**
+ * Redraws of a preview while the worker still solves: at most one per PREVIEW_DRAW_MS (the
+ * page's software rendering shares the 2 cores with the solve; at 30 fps it cost the vase
+ * solve ≈ 15 %), the last frame asked for always drawn.
+ */
+const PREVIEW_DRAW_MS = 80;
+let lastDraw = 0;
+let drawTimer: ReturnType<typeof setTimeout> | null = null;
+pb.onFrame = (f) => {
+  if (!preview || preview.cancelled || !client.solving) return drawFrame(f);
+  const wait = PREVIEW_DRAW_MS - (performance.now() - lastDraw);
+  if (wait <= 0) {
+    lastDraw = performance.now();
+    drawFrame(f);
+  } else
+    drawTimer ??= setTimeout(() => {
+      drawTimer = null;
+      lastDraw = performance.now();
+      drawFrame(pb.frame);
+    }, wait);
+};
 pb.onState = () => {
   playBtn.textContent = pb.playing ? '❚❚' : '▶';
   document.body.dataset.playing = String(pb.playing);
