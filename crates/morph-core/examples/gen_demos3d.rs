@@ -187,16 +187,10 @@ fn o_grid(r_mid: f64, r_block: f64, rings: &[f64]) -> (Vec<[usize; 4]>, Vec<[f64
     (quads, polar)
 }
 
-/// A fine disk of radius R: `nr` rings × `ns` sectors, centre fan.
-fn fine_disk(radius: f64, nr: usize, ns: usize) -> TriSurface {
-    let mut p = vec![0.0, 0.0, 0.0];
-    for i in 1..=nr {
-        let r = radius * i as f64 / nr as f64;
-        for s in 0..ns {
-            let a = 2.0 * PI * s as f64 / ns as f64;
-            p.extend_from_slice(&[r * a.cos(), r * a.sin(), 0.0]);
-        }
-    }
+/// Triangles of a centre vertex (0) with `nr` rings of `ns` vertices around it, ring i
+/// (1-based) at vertices 1 + (i − 1)·ns …: a fan in the middle, then two triangles per
+/// cell, counter-clockwise seen along +z for a disk.
+fn ring_triangles(nr: usize, ns: usize) -> Vec<[u32; 3]> {
     let id = |i: usize, s: usize| (1 + (i - 1) * ns + s % ns) as u32;
     let mut t = Vec::new();
     for s in 0..ns {
@@ -208,7 +202,20 @@ fn fine_disk(radius: f64, nr: usize, ns: usize) -> TriSurface {
             t.push([id(i, s), id(i + 1, s + 1), id(i, s + 1)]);
         }
     }
-    TriSurface::new(p, t).unwrap()
+    t
+}
+
+/// A fine disk of radius R: `nr` rings × `ns` sectors, centre fan.
+fn fine_disk(radius: f64, nr: usize, ns: usize) -> TriSurface {
+    let mut p = vec![0.0, 0.0, 0.0];
+    for i in 1..=nr {
+        let r = radius * i as f64 / nr as f64;
+        for s in 0..ns {
+            let a = 2.0 * PI * s as f64 / ns as f64;
+            p.extend_from_slice(&[r * a.cos(), r * a.sin(), 0.0]);
+        }
+    }
+    TriSurface::new(p, ring_triangles(nr, ns)).unwrap()
 }
 
 /// The fine vase: the profile revolved, ridges on the belly, a bead below the rim.
@@ -229,18 +236,7 @@ fn fine_vase(profile: &Profile, nr: usize, ns: usize) -> TriSurface {
             p.extend_from_slice(&[rr * a.cos(), rr * a.sin(), z]);
         }
     }
-    let id = |i: usize, s: usize| (1 + (i - 1) * ns + s % ns) as u32;
-    let mut t = Vec::new();
-    for s in 0..ns {
-        t.push([0, id(1, s), id(1, s + 1)]);
-    }
-    for i in 1..nr {
-        for s in 0..ns {
-            t.push([id(i, s), id(i + 1, s), id(i + 1, s + 1)]);
-            t.push([id(i, s), id(i + 1, s + 1), id(i, s + 1)]);
-        }
-    }
-    TriSurface::new(p, t).unwrap()
+    TriSurface::new(p, ring_triangles(nr, ns)).unwrap()
 }
 
 fn vase() -> Demo {
