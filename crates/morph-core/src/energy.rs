@@ -2,41 +2,167 @@
 //!
 //! U(X⁰, …, X^F) = Σᵢ₌₁..F Σₑ uₑⁱᵀ Kₑ(Xⁱ⁻¹) uₑⁱ,  uⁱ = Xⁱ − Xⁱ⁻¹  (no ½).
 //!
+//! That is [`StepEnergy::Paper`]. Beyond the paper, [`StepEnergy::Symmetric`] measures each
+//! step from both ends, ½[uᵀKₑ(Xⁱ⁻¹)u + uᵀKₑ(Xⁱ)u]: Eq. 8's linear strain leaves a step
+//! u = θJ(X − c) (a rotation plus a growth by √(1+θ²)) free for any θ when measured from
+//! Xⁱ⁻¹ alone, which makes twisting morphs end with a snap; from both ends only
+//! translations are free.
+//!
 //! Step i couples frames i−1 and i only, so the Hessian is block tridiagonal in time, and
 //! each block is as sparse as the mesh. [`HessianPattern`] lays out its lower triangle over
 //! the free coordinates once per (mesh, frame count, free set); assembly is then a scatter.
 
-use crate::element::{area_of, step_energy_derivatives_of, step_energy_gradient_of, step_energy_of};
+use crate::element::{area_of, step_energy_derivatives_of, step_energy_gradient_of, step_energy_of, ElementKind};
 use crate::mesh::Mesh;
+use serde::{Deserialize, Serialize};
 
 /// Largest element coordinate count (the shell's 24) for stack buffers.
 const MAX_EDOFS: usize = 24;
 
+/// Which step energy the path functional sums over elements and steps.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum StepEnergy {
+    /// Eq. 8: uᵀKₑ(Xⁱ⁻¹)u, the stiffness on the previous frame (the default).
+    #[default]
+    Paper,
+    /// ½[uᵀKₑ(Xⁱ⁻¹)u + uᵀKₑ(Xⁱ)u], measured from both ends of the step (snap-free).
+    Symmetric,
+}
+
+impl StepEnergy {
+    /// The name used in files, options and reports.
+    pub fn name(self) -> &'static str {
+        match self {
+            StepEnergy::Paper => "paper",
+            StepEnergy::Symmetric => "symmetric",
+        }
+    }
+}
+
+impl std::str::FromStr for StepEnergy {
+    type Err = crate::MorphError;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s {
+            "paper" => Ok(StepEnergy::Paper),
+            "symmetric" => Ok(StepEnergy::Symmetric),
+            _ => Err(crate::MorphError::BadOption(format!("unknown energy '{s}' (paper, symmetric)"))),
+        }
+    }
+}
+
+/// The constants of the path functional: the element's Lamé pair (plane stress for the
+/// quad, 3D for the shell) and the step energy.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Functional {
+    pub lam: f64,
+    pub mu: f64,
+    pub step: StepEnergy,
+}
+
+impl Functional {
+    /// The functional of `material` on elements of `kind` with step energy `step`.
+    pub fn new(material: &crate::Material, kind: ElementKind, step: StepEnergy) -> Functional {
+        let (lam, mu) = material.lame(kind);
+        Functional { lam, mu, step }
+    }
+
+    /// The paper's functional (Eq. 8) with Lamé pair (λ, μ).
+    pub fn paper(lam: f64, mu: f64) -> Functional {
+        Functional { lam, mu, step: StepEnergy::Paper }
+    }
+
+    /// The same functional on a material `factor` times as stiff (U scales with it).
+    pub fn scaled(self, factor: f64) -> Functional {
+        Functional { lam: self.lam * factor, mu: self.mu * factor, ..self }
+    }
+}
+
+/// One element's step energy under `f` (`xp`, `xc`: its coordinates in frames i−1, i).
+#[inline]
+pub fn element_energy(kind: ElementKind, f: Functional, xp: &[f64], xc: &[f64]) -> Option<f64> {
+    let forward = step_energy_of(kind, xp, xc, f.lam, f.mu)?;
+    match f.step {
+        StepEnergy::Paper => Some(forward),
+        StepEnergy::Symmetric => Some(0.5 * (forward + step_energy_of(kind, xc, xp, f.lam, f.mu)?)),
+    }
+}
+
+/// [`element_energy`] with its gradient in (xp, xc) (`grad`: 2·ne values, xp's first).
+/// The backward term uᵀKₑ(Xⁱ)u is the forward kernel with the frames swapped, so its
+/// gradient is the kernel's with the two halves swapped.
+#[inline]
+pub fn element_gradient(kind: ElementKind, f: Functional, xp: &[f64], xc: &[f64], grad: &mut [f64]) -> Option<f64> {
+    let forward = step_energy_gradient_of(kind, xp, xc, f.lam, f.mu, grad)?;
+    if f.step == StepEnergy::Paper {
+        return Some(forward);
+    }
+    let ne = xp.len();
+    let mut back = [0.0; 2 * MAX_EDOFS];
+    let backward = step_energy_gradient_of(kind, xc, xp, f.lam, f.mu, &mut back[..2 * ne])?;
+    for k in 0..ne {
+        grad[k] = 0.5 * (grad[k] + back[ne + k]);
+        grad[ne + k] = 0.5 * (grad[ne + k] + back[k]);
+    }
+    Some(0.5 * (forward + backward))
+}
+
+/// [`element_gradient`] with the Hessian (`hess`: (2·ne)² row-major); `scratch` holds
+/// another (2·ne)² for the backward term of the symmetric energy.
+#[inline]
+pub fn element_derivatives(
+    kind: ElementKind,
+    f: Functional,
+    xp: &[f64],
+    xc: &[f64],
+    grad: &mut [f64],
+    hess: &mut [f64],
+    scratch: &mut [f64],
+) -> Option<f64> {
+    let forward = step_energy_derivatives_of(kind, xp, xc, f.lam, f.mu, grad, hess)?;
+    if f.step == StepEnergy::Paper {
+        return Some(forward);
+    }
+    let ne = xp.len();
+    let n = 2 * ne;
+    let mut back = [0.0; 2 * MAX_EDOFS];
+    let backward = step_energy_derivatives_of(kind, xc, xp, f.lam, f.mu, &mut back[..n], scratch)?;
+    // Index a of (xp, xc) is index σ(a) of the swapped (xc, xp).
+    let swap = |a: usize| if a < ne { a + ne } else { a - ne };
+    for a in 0..n {
+        grad[a] = 0.5 * (grad[a] + back[swap(a)]);
+        for b in 0..n {
+            hess[a * n + b] = 0.5 * (hess[a * n + b] + scratch[swap(a) * n + swap(b)]);
+        }
+    }
+    Some(0.5 * (forward + backward))
+}
+
 /// Per-step energies Uⁱ, i = 1..n_frames−1 (`None` if a reference frame has an element
 /// with det J ≤ 0 at a Gauss point, where the stiffness is undefined).
-pub fn step_energies(mesh: &Mesh, lam: f64, mu: f64, coords: &[f64], n_frames: usize) -> Option<Vec<f64>> {
-    let v = step_energies_or_inf(mesh, lam, mu, coords, n_frames);
+pub fn step_energies(mesh: &Mesh, f: Functional, coords: &[f64], n_frames: usize) -> Option<Vec<f64>> {
+    let v = step_energies_or_inf(mesh, f, coords, n_frames);
     v.iter().all(|e| e.is_finite()).then_some(v)
 }
 
 /// Uₑⁱ of quad `q` at step i (frames `xp`, `xc`), `None` where undefined.
 #[inline]
-fn element_step_energy(mesh: &Mesh, lam: f64, mu: f64, xp: &[f64], xc: &[f64], q: usize) -> Option<f64> {
+fn element_step_energy(mesh: &Mesh, f: Functional, xp: &[f64], xc: &[f64], q: usize) -> Option<f64> {
     let ne = mesh.kind.element_dofs();
     let (mut ep, mut ec) = ([0.0; MAX_EDOFS], [0.0; MAX_EDOFS]);
     mesh.gather(xp, q, &mut ep[..ne]);
     mesh.gather(xc, q, &mut ec[..ne]);
-    step_energy_of(mesh.kind, &ep[..ne], &ec[..ne], lam, mu)
+    element_energy(mesh.kind, f, &ep[..ne], &ec[..ne])
 }
 
 /// Per-step energies with ∞ for a step whose reference frame has an undefined stiffness.
-pub fn step_energies_or_inf(mesh: &Mesh, lam: f64, mu: f64, coords: &[f64], n_frames: usize) -> Vec<f64> {
+pub fn step_energies_or_inf(mesh: &Mesh, f: Functional, coords: &[f64], n_frames: usize) -> Vec<f64> {
     let m = mesh.node_dofs() * mesh.n_nodes;
     (1..n_frames)
         .map(|i| {
             let (xp, xc) = (&coords[(i - 1) * m..i * m], &coords[i * m..(i + 1) * m]);
             (0..mesh.quads.len())
-                .map(|q| element_step_energy(mesh, lam, mu, xp, xc, q))
+                .map(|q| element_step_energy(mesh, f, xp, xc, q))
                 .sum::<Option<f64>>()
                 .unwrap_or(f64::INFINITY)
         })
@@ -45,7 +171,7 @@ pub fn step_energies_or_inf(mesh: &Mesh, lam: f64, mu: f64, coords: &[f64], n_fr
 
 /// Element energy density per step: Uₑⁱ / size of e in Xⁱ⁻¹ (area, or mid-surface area
 /// for shells), `n_quads` values per step.
-pub fn element_energy_density(mesh: &Mesh, lam: f64, mu: f64, coords: &[f64], n_frames: usize) -> Vec<f64> {
+pub fn element_energy_density(mesh: &Mesh, f: Functional, coords: &[f64], n_frames: usize) -> Vec<f64> {
     let m = mesh.node_dofs() * mesh.n_nodes;
     let ne = mesh.kind.element_dofs();
     let mut ep = [0.0; MAX_EDOFS];
@@ -55,7 +181,7 @@ pub fn element_energy_density(mesh: &Mesh, lam: f64, mu: f64, coords: &[f64], n_
         for q in 0..mesh.quads.len() {
             mesh.gather(xp, q, &mut ep[..ne]);
             let a = area_of(mesh.kind, &ep[..ne]);
-            out.push(match element_step_energy(mesh, lam, mu, xp, xc, q) {
+            out.push(match element_step_energy(mesh, f, xp, xc, q) {
                 Some(e) if a > 0.0 => e / a,
                 _ => f64::INFINITY,
             });
@@ -65,8 +191,8 @@ pub fn element_energy_density(mesh: &Mesh, lam: f64, mu: f64, coords: &[f64], n_
 }
 
 /// Total energy U (`None` where undefined, see [`step_energies`]).
-pub fn path_energy(mesh: &Mesh, lam: f64, mu: f64, coords: &[f64], n_frames: usize) -> Option<f64> {
-    step_energies(mesh, lam, mu, coords, n_frames).map(|v| v.iter().sum())
+pub fn path_energy(mesh: &Mesh, f: Functional, coords: &[f64], n_frames: usize) -> Option<f64> {
+    step_energies(mesh, f, coords, n_frames).map(|v| v.iter().sum())
 }
 
 /// Marker for a fixed coordinate in a free-index map.
@@ -144,14 +270,7 @@ impl FreeMap {
 }
 
 /// Energy and its gradient over all coordinates (`grad` has the length of `coords`).
-pub fn energy_gradient(
-    mesh: &Mesh,
-    lam: f64,
-    mu: f64,
-    coords: &[f64],
-    n_frames: usize,
-    grad: &mut [f64],
-) -> Option<f64> {
+pub fn energy_gradient(mesh: &Mesh, f: Functional, coords: &[f64], n_frames: usize, grad: &mut [f64]) -> Option<f64> {
     let nd = mesh.node_dofs();
     let ne = mesh.kind.element_dofs();
     let m = nd * mesh.n_nodes;
@@ -164,7 +283,7 @@ pub fn energy_gradient(
         for (q, quad) in mesh.quads.iter().enumerate() {
             mesh.gather(xp, q, &mut ep[..ne]);
             mesh.gather(xc, q, &mut ec[..ne]);
-            total += step_energy_gradient_of(mesh.kind, &ep[..ne], &ec[..ne], lam, mu, &mut ge[..2 * ne])?;
+            total += element_gradient(mesh.kind, f, &ep[..ne], &ec[..ne], &mut ge[..2 * ne])?;
             for (a, &node) in quad.iter().enumerate() {
                 for k in 0..nd {
                     grad[(i - 1) * m + nd * node + k] += ge[nd * a + k];
@@ -284,7 +403,7 @@ impl HessianPattern {
     pub fn assemble(
         &self,
         mesh: &Mesh,
-        (lam, mu): (f64, f64),
+        f: Functional,
         coords: &[f64],
         fm: &FreeMap,
         grad: &mut [f64],
@@ -300,6 +419,7 @@ impl HessianPattern {
         let mut total = 0.0;
         let mut ge = [0.0; 2 * MAX_EDOFS];
         let mut he = vec![0.0; 4 * ne * ne];
+        let mut scratch = vec![0.0; if f.step == StepEnergy::Paper { 0 } else { 4 * ne * ne }];
         let (mut ep, mut ec) = ([0.0; MAX_EDOFS], [0.0; MAX_EDOFS]);
         for i in 1..n_frames {
             let (sp, sc) = (fm.slot[i - 1], fm.slot[i]);
@@ -307,7 +427,7 @@ impl HessianPattern {
             if sp.is_none() && sc.is_none() {
                 // Both frames fixed: only the energy matters.
                 for q in 0..mesh.quads.len() {
-                    total += element_step_energy(mesh, lam, mu, xp, xc, q)?;
+                    total += element_step_energy(mesh, f, xp, xc, q)?;
                 }
                 continue;
             }
@@ -315,7 +435,7 @@ impl HessianPattern {
                 mesh.gather(xp, q, &mut ep[..ne]);
                 mesh.gather(xc, q, &mut ec[..ne]);
                 total +=
-                    step_energy_derivatives_of(mesh.kind, &ep[..ne], &ec[..ne], lam, mu, &mut ge[..2 * ne], &mut he)?;
+                    element_derivatives(mesh.kind, f, &ep[..ne], &ec[..ne], &mut ge[..2 * ne], &mut he, &mut scratch)?;
                 for (a, &node) in quad.iter().enumerate() {
                     for k in 0..nd {
                         let ip = fm.free[(i - 1) * m + nd * node + k];

@@ -47,7 +47,9 @@ pub struct Solution {
 
 use crate::baseline::arap::arap_path;
 use crate::element::{area_of, ElementKind};
-use crate::energy::{path_energy, step_energies, step_energies_or_inf, FreeMap, HessianPattern};
+use crate::energy::{
+    path_energy, step_energies, step_energies_or_inf, FreeMap, Functional, HessianPattern, StepEnergy,
+};
 use crate::error::MorphError;
 use crate::mesh::Mesh;
 use crate::problem::{check_steps, Problem};
@@ -195,6 +197,8 @@ pub struct SolveOptions {
     /// A start path with all frames at the final step count (a warm start); its key
     /// frames and pinned nodes are reset to the problem's. Overrides `init`.
     pub start: Option<Path>,
+    /// The step energy; `None` uses the problem's.
+    pub energy: Option<StepEnergy>,
 }
 
 impl Default for SolveOptions {
@@ -206,6 +210,7 @@ impl Default for SolveOptions {
             newton: NewtonSettings::default(),
             first_order: FirstOrderSettings::default(),
             start: None,
+            energy: None,
         }
     }
 }
@@ -291,9 +296,200 @@ fn rest_equal_segments(path: &mut Path, keys: &[Vec<f64>], steps: usize) {
 /// With the linear ladder, two safeguards switch to the ARAP start and say so in the
 /// report's notes: a level whose start path is degenerate (a 180° rotation passes through
 /// a point), and a ladder optimum above the ARAP path's energy (a worse local minimum).
+///
+/// The solve runs on the problem in units of its own size and stiffness ([`Units`]):
+/// coordinates and E are divided by the powers of two nearest key 0's bounding-box
+/// diagonal and E, which is exact in floating point, so a bar drawn at 1e-100 or with
+/// E = 1e300 takes the same iterations as at size 1; everything reported is in the
+/// problem's units.
 pub fn solve(
     problem: &Problem,
     opts: &SolveOptions,
+    progress: &mut dyn FnMut(&Progress) -> bool,
+) -> Result<Solution, MorphError> {
+    let rested;
+    let problem = match resting_nodes(problem) {
+        rest if rest.is_empty() => problem,
+        rest => {
+            let mut p = problem.clone();
+            p.pins.extend(rest);
+            p.pins.sort_unstable();
+            p.pins.dedup();
+            rested = p;
+            &rested
+        }
+    };
+    let units = Units::of(problem);
+    if units.is_identity() {
+        return solve_in_units(problem, opts, &units, progress);
+    }
+    let scaled = units.problem(problem);
+    let mut opts = opts.clone();
+    if let Some(start) = &mut opts.start {
+        units.to_internal(start);
+    }
+    let mut shown = None;
+    let mut cb = |p: &Progress| {
+        let level_path = p.level_path.map(|lp| {
+            let mut q = lp.clone();
+            units.to_problem(&mut q);
+            &*shown.insert(q)
+        });
+        progress(&Progress {
+            energy: p.energy * units.energy,
+            gradient_norm: p.gradient_norm * units.gradient,
+            level_path,
+            ..*p
+        })
+    };
+    let mut sol = solve_in_units(&scaled, &opts, &units, &mut cb)?;
+    units.to_problem(&mut sol.path);
+    sol.energy *= units.energy;
+    sol.step_energy.iter_mut().for_each(|e| *e *= units.energy);
+    for l in &mut sol.report.levels {
+        l.energy *= units.energy;
+        l.gradient_norm *= units.gradient;
+    }
+    Ok(sol)
+}
+
+/// The nodes of each connected component that sits still, the same in every key. Its
+/// energy does not couple to the rest of the mesh, so its optimum is to stay at rest
+/// (U = 0); [`solve`] pins these nodes (a pinned node moves on the straight line between
+/// its key positions, here not at all), since Newton cannot converge on a resting frame,
+/// whose Hessian is singular (turning it costs only to fourth order).
+pub fn resting_nodes(problem: &Problem) -> Vec<usize> {
+    let nd = problem.mesh.node_dofs();
+    let (label, count) = problem.mesh.components();
+    let mut moves = vec![false; count];
+    for k in problem.keys.windows(2) {
+        for (a, &c) in label.iter().enumerate() {
+            moves[c] |= k[0][nd * a..nd * (a + 1)] != k[1][nd * a..nd * (a + 1)];
+        }
+    }
+    // A mesh that does not move at all is left to the equal-keys rule of the ladder.
+    if !moves.iter().any(|&m| m) {
+        return Vec::new();
+    }
+    (0..problem.mesh.n_nodes).filter(|&a| !moves[label[a]]).collect()
+}
+
+/// The units a solve works in: lengths of `length` (a power of two near key 0's
+/// bounding-box diagonal) and stiffness of `young` (a power of two near E). U scales as
+/// E·length² in the plane and E·length³ for shells; `energy` and `gradient` are the
+/// factors from internal to problem units (exact powers of two, or ∞/0 past the f64 range).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Units {
+    pub length: f64,
+    pub young: f64,
+    pub energy: f64,
+    pub gradient: f64,
+}
+
+impl Units {
+    /// The units of `problem`.
+    pub fn of(problem: &Problem) -> Units {
+        let (nd, dim) = (problem.mesh.node_dofs(), problem.mesh.kind.dim());
+        let key = &problem.keys[0];
+        let mut diag2 = 0.0;
+        for d in 0..dim {
+            let vals = key.iter().skip(d).step_by(nd);
+            let (lo, hi) = vals.fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &v| (l.min(v), h.max(v)));
+            diag2 += (hi - lo) * (hi - lo);
+        }
+        let pow2 = |v: f64| if v.is_finite() && v > 0.0 { 2f64.powi(v.log2().round() as i32) } else { 1.0 };
+        // The diagonal squared may overflow or underflow; halve the exponent of its root.
+        let length = if diag2.is_finite() && diag2 > 0.0 {
+            pow2(diag2.sqrt())
+        } else {
+            pow2(key.iter().fold(0.0f64, |m, v| m.max(v.abs())))
+        };
+        let young = pow2(problem.material.young);
+        let p = dim as i32;
+        Units { length, young, energy: young * length.powi(p), gradient: young * length.powi(p - 1) }
+    }
+
+    /// True when the problem already is in these units.
+    pub fn is_identity(&self) -> bool {
+        self.length == 1.0 && self.young == 1.0
+    }
+
+    /// `problem` in these units: coordinates ÷ length, E ÷ young.
+    pub fn problem(&self, problem: &Problem) -> Problem {
+        let mut p = problem.clone();
+        p.keys.iter_mut().flatten().for_each(|c| *c /= self.length);
+        p.material.young /= self.young;
+        p
+    }
+
+    /// A path from problem units to these.
+    pub fn to_internal(&self, path: &mut Path) {
+        path.coords.iter_mut().for_each(|c| *c /= self.length);
+    }
+
+    /// A path from these units back to the problem's.
+    pub fn to_problem(&self, path: &mut Path) {
+        path.coords.iter_mut().for_each(|c| *c *= self.length);
+    }
+}
+
+/// How big `problem`'s morph is, for stop tests that must not depend on its units.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MorphScale {
+    /// D: the root-mean-square nodal distance between consecutive keys (the largest over
+    /// segments).
+    pub displacement: f64,
+    /// S = E·t·D²: the energy E·V·(D/L)² of a strain D/L over a body of volume V = t·L²
+    /// (L² its area, t its thickness: 1 in the plane, the mean 2|d| of a shell's key-0
+    /// directors).
+    pub energy: f64,
+}
+
+impl MorphScale {
+    /// The scale of `problem`.
+    pub fn of(problem: &Problem) -> MorphScale {
+        let mesh = &problem.mesh;
+        let (nd, dim, n) = (mesh.node_dofs(), mesh.kind.dim(), mesh.n_nodes);
+        let norm = |v: &[f64]| v.iter().map(|c| c * c).sum::<f64>().sqrt();
+        let thickness = match mesh.kind {
+            ElementKind::Plane => 1.0,
+            ElementKind::Shell => {
+                let k = &problem.keys[0];
+                2.0 * (0..n).map(|a| norm(&k[nd * a + 3..nd * a + 6])).sum::<f64>() / n as f64
+            }
+        };
+        let d2 = problem
+            .keys
+            .windows(2)
+            .map(|w| {
+                let moved = |a: usize| (0..dim).map(|d| (w[1][nd * a + d] - w[0][nd * a + d]).powi(2)).sum::<f64>();
+                (0..n).map(moved).sum::<f64>() / n as f64
+            })
+            .fold(0.0f64, f64::max);
+        MorphScale { displacement: d2.sqrt(), energy: problem.material.young * thickness * d2 }
+    }
+
+    /// U at or below which a path is a rigid motion up to round-off: 1e-24·S.
+    pub fn zero_energy(&self) -> f64 {
+        1e-24 * self.energy
+    }
+
+    /// ‖∇U‖ at or below which a path is stationary: moving every coordinate by D changes
+    /// U by at most 1e-13·S to first order, ‖∇U‖ ≤ 1e-13·S/D.
+    pub fn zero_gradient(&self) -> f64 {
+        if self.displacement > 0.0 {
+            1e-13 * self.energy / self.displacement
+        } else {
+            0.0
+        }
+    }
+}
+
+/// [`solve`] on a problem already in its [`Units`] (`units` only formats the notes).
+fn solve_in_units(
+    problem: &Problem,
+    opts: &SolveOptions,
+    units: &Units,
     progress: &mut dyn FnMut(&Progress) -> bool,
 ) -> Result<Solution, MorphError> {
     let t0 = now_ms();
@@ -301,7 +497,8 @@ pub fn solve(
     check_steps(problem.keys.len(), problem.mesh.n_nodes, steps)?;
     let mesh = &problem.mesh;
     let plane = mesh.kind == ElementKind::Plane;
-    let (lam, mu) = problem.material.lame(mesh.kind);
+    let step = opts.energy.unwrap_or(problem.energy);
+    let f = Functional::new(&problem.material, mesh.kind, step);
     let fixed = fixed_coordinates(mesh, &problem.pins);
     let mut notes = Vec::new();
     let mut init = opts.init;
@@ -327,8 +524,9 @@ pub fn solve(
     };
     let n_levels = levels.len();
     // With Newton, a ladder level that does not converge means the ladder is stuck
-    // (nearly collapsed frames); stop it there rather than grind through the rest.
-    let stop_early = init == Init::Linear && opts.method == Method::Newton;
+    // (nearly collapsed frames); stop it there rather than grind through the rest, and
+    // solve from ARAP (2D only: a shell's ladder runs on to the final step count).
+    let stop_early = init == Init::Linear && opts.method == Method::Newton && plane;
     let mut first_used = 0;
     let (mut path, mut reports, stalled) =
         match run_levels(problem, opts, &levels, path, &fixed, (0, n_levels, stop_early), progress) {
@@ -346,24 +544,26 @@ pub fn solve(
         // from ARAP at the final step count and keep the lower.
         let arap = arap_path(mesh, &problem.keys, steps, &problem.pins);
         let u_ladder = match stalled {
-            false => path_energy(mesh, lam, mu, &path.coords, path.n_frames).unwrap_or(f64::INFINITY),
+            false => path_energy(mesh, f, &path.coords, path.n_frames).unwrap_or(f64::INFINITY),
             true => f64::INFINITY,
         };
-        if let Some(u_arap) = path_energy(mesh, lam, mu, &arap.coords, arap.n_frames) {
+        if let Some(u_arap) = path_energy(mesh, f, &arap.coords, arap.n_frames) {
             if u_arap < u_ladder * (1.0 - 1e-9) {
                 let at = reports.len();
                 let (p2, r2, _) = run_levels(problem, opts, &[steps], arap, &fixed, (at, at + 1, false), progress)?;
                 reports.extend(r2);
-                let u2 = path_energy(mesh, lam, mu, &p2.coords, p2.n_frames).unwrap_or(f64::INFINITY);
+                let u2 = path_energy(mesh, f, &p2.coords, p2.n_frames).unwrap_or(f64::INFINITY);
+                let (shown_ladder, shown_arap, shown2) =
+                    (u_ladder * units.energy, u_arap * units.energy, u2 * units.energy);
                 notes.push(if stalled {
                     format!(
-                        "the ladder from the linear blend stalled at {} steps; solved from ARAP: U = {u2:.6e}",
+                        "the ladder from the linear blend stalled at {} steps; solved from ARAP: U = {shown2:.6e}",
                         reports[at - 1].steps
                     )
                 } else {
                     format!(
-                        "the ladder from the linear blend ended at U = {u_ladder:.6e}, above the ARAP path's \
-                         {u_arap:.6e} (a worse local minimum); solved again from ARAP: U = {u2:.6e}"
+                        "the ladder from the linear blend ended at U = {shown_ladder:.6e}, above the ARAP path's \
+                         {shown_arap:.6e} (a worse local minimum); solved again from ARAP: U = {shown2:.6e}"
                     )
                 });
                 if u2 < u_ladder {
@@ -375,14 +575,35 @@ pub fn solve(
         }
     }
     apply_centroid_gauge(mesh, &mut path, &problem.keys, steps, &problem.pins);
-    let step_energy = step_energies_or_inf(mesh, lam, mu, &path.coords, path.n_frames);
+    let step_energy = step_energies_or_inf(mesh, f, &path.coords, path.n_frames);
     // Converged: every level that led to the returned path passed its test.
-    let converged =
-        reports[first_used..].iter().all(|r| matches!(r.stop, StopReason::Converged | StopReason::NoUnknowns));
+    let converged = reports[first_used..].iter().all(|r| r.stop.is_success());
     if !converged {
         notes.push("some level did not reach its convergence test; the path is the best found".into());
     }
-    let report = SolveReport { method: opts.method, init, levels: reports, converged, total_ms: now_ms() - t0, notes };
+    if let Some(l) = reports[first_used..].iter().rev().find(|r| r.stop == StopReason::Stationary) {
+        notes.push(format!(
+            "at {} steps the solve stopped where U is stationary but not convex (a saddle or a flat valley): \
+             first-order optimal, but lower paths may exist nearby",
+            l.steps
+        ));
+    }
+    let smoothness = crate::metrics::smoothness(mesh, &path, problem.keys.len());
+    let detour = crate::metrics::detour(mesh, &path, problem.keys.len());
+    if step == StepEnergy::Paper {
+        notes.extend(crate::metrics::paper_notes(&smoothness, &detour));
+    }
+    let report = SolveReport {
+        method: opts.method,
+        init,
+        energy: step,
+        levels: reports,
+        converged,
+        total_ms: now_ms() - t0,
+        smoothness,
+        detour,
+        notes,
+    };
     Ok(Solution { energy: step_energy.iter().sum(), step_energy, path, report })
 }
 
@@ -401,7 +622,8 @@ fn run_levels(
 ) -> Result<(Path, Vec<LevelReport>, bool), MorphError> {
     let mesh = &problem.mesh;
     let n_keys = problem.keys.len();
-    let (lam, mu) = problem.material.lame(mesh.kind);
+    let f = Functional::new(&problem.material, mesh.kind, opts.energy.unwrap_or(problem.energy));
+    let scale = MorphScale::of(problem);
     let mut reports = Vec::new();
     // An absolute floor for the Newton decrement, for paths whose optimum has U ≈ 0: the
     // energy of a strain of 1e-11 over the source's area.
@@ -421,11 +643,11 @@ fn run_levels(
             // The cubic midpoint can fold a nearly collapsed element; the straight one
             // cannot fold what its two neighbours do not.
             path = match cubic {
-                Some(c) if step_energies(mesh, lam, mu, &c.coords, c.n_frames).is_some() => c,
+                Some(c) if step_energies(mesh, f, &c.coords, c.n_frames).is_some() => c,
                 _ => resample(&path, n_keys, s),
             };
         }
-        if step_energies(mesh, lam, mu, &path.coords, path.n_frames).is_none() {
+        if step_energies(mesh, f, &path.coords, path.n_frames).is_none() {
             return Err(MorphError::NoValidStart(format!(
                 "the start path at {s} steps has a collapsed or inverted element"
             )));
@@ -433,7 +655,8 @@ fn run_levels(
         rest_equal_segments(&mut path, &problem.keys, s);
         let fm = FreeMap::new(mesh.n_nodes, mesh.node_dofs(), path.n_frames, &fixed_frames(&problem.keys, s), fixed);
         let frames = path.n_frames;
-        let mut obj = Objective::new(mesh, lam, mu, frames, &fm, std::mem::take(&mut path.coords));
+        let mut obj = Objective::new(mesh, f, frames, &fm, std::mem::take(&mut path.coords));
+        (obj.zero_energy, obj.zero_gradient) = (scale.zero_energy(), scale.zero_gradient());
         let mut factorizations = 0;
         let mut cb = |it: &IterInfo| {
             progress(&Progress {
@@ -484,7 +707,7 @@ fn run_levels(
         if !progress(&done) {
             return Err(MorphError::Cancelled);
         }
-        if stop_early && !matches!(outcome.stop, StopReason::Converged | StopReason::NoUnknowns) {
+        if stop_early && !outcome.stop.is_success() {
             return Ok((path, reports, true));
         }
     }
@@ -507,19 +730,25 @@ pub fn baseline(problem: &Problem, which: Init, steps: Option<usize>) -> Result<
     if which == Init::Arap {
         apply_centroid_gauge(&problem.mesh, &mut path, &problem.keys, steps, &problem.pins);
     }
-    let (lam, mu) = problem.material.lame(problem.mesh.kind);
+    let step = problem.energy;
+    let f = Functional::new(&problem.material, problem.mesh.kind, step);
     let mut notes = Vec::new();
-    let step_energy = step_energies_or_inf(&problem.mesh, lam, mu, &path.coords, path.n_frames);
+    let step_energy = step_energies_or_inf(&problem.mesh, f, &path.coords, path.n_frames);
     if step_energy.iter().any(|e| !e.is_finite()) {
         notes.push("a frame has a collapsed or inverted element: its energy is infinite".into());
     }
     let energy = step_energy.iter().sum();
+    let smoothness = crate::metrics::smoothness(&problem.mesh, &path, problem.keys.len());
+    let detour = crate::metrics::detour(&problem.mesh, &path, problem.keys.len());
     let report = SolveReport {
         method: Method::Newton,
         init: which,
+        energy: step,
         levels: Vec::new(),
         converged: true,
         total_ms: now_ms() - t0,
+        smoothness,
+        detour,
         notes,
     };
     Ok(Solution { path, energy, step_energy, report })

@@ -6,11 +6,13 @@
 //!  "keys": [[[x, y], …], [[x, y], …], …],
 //!  "material": {"young": 1, "poisson": 0.3},
 //!  "steps": 64,
-//!  "pins": [node, …]}
+//!  "pins": [node, …],
+//!  "energy": "paper"}
 //! ```
 //!
-//! `material` (default E = 1, ν = 0.3), `steps` (default 64) and `pins` (default none)
-//! are optional; no other fields are allowed (a misspelt `"pin"` must not silently drop
+//! `material` (default E = 1, ν = 0.3), `steps` (default 64), `pins` (default none) and
+//! `energy` (the step energy, `"paper"` (Eq. 8, the default) or `"symmetric"`, see
+//! [`crate::energy::StepEnergy`]) are optional; no other fields are allowed (a misspelt `"pin"` must not silently drop
 //! the pins). Key k sits at frame k·steps; there are (keys − 1)·steps + 1 frames.
 //!
 //! # Checks, in order
@@ -62,6 +64,7 @@ use serde::ser::{SerializeSeq, Serializer};
 use serde::{Deserialize, Serialize};
 
 use crate::element::ElementKind;
+use crate::energy::StepEnergy;
 use crate::error::MorphError;
 use crate::material::Material;
 use crate::mesh::Mesh;
@@ -108,6 +111,8 @@ pub struct Problem {
     pub steps: usize,
     /// Nodes that move on the straight line between their key positions at constant speed.
     pub pins: Vec<usize>,
+    /// The step energy the path minimises (the paper's Eq. 8 unless the file says).
+    pub energy: StepEnergy,
 }
 
 impl Problem {
@@ -121,12 +126,12 @@ impl Problem {
         }
         check_header(text, FORMAT)?;
         let raw: RawProblem = serde_json::from_str(text).map_err(json_error)?;
-        let RawProblem { quads, keys, material, steps, pins, dim, directors, thickness, .. } = raw;
+        let RawProblem { quads, keys, material, steps, pins, dim, directors, thickness, energy, .. } = raw;
         let material = Material { young: material.young, poisson: material.poisson };
         let flat = |sets: &[Nodes], dim: usize, what: &str| -> Result<Vec<Vec<f64>>, MorphError> {
             sets.iter().enumerate().map(|(k, n)| n.flat(dim, &format!("{what} {k}"))).collect()
         };
-        match dim.unwrap_or(2) {
+        let problem = match dim.unwrap_or(2) {
             2 => {
                 if directors.is_some() || thickness.is_some() {
                     return Err(MorphError::MalformedJson(
@@ -144,7 +149,8 @@ impl Problem {
                 Problem::new_shell(quads, positions, directors, thickness, material, steps, pins)
             }
             d => Err(MorphError::MalformedJson(format!("dim must be 2 or 3, got {d}"))),
-        }
+        };
+        problem.map(|p| Problem { energy: energy.unwrap_or_default(), ..p })
     }
 
     /// Build and validate a 3D shell problem: per key, positions (x, y, z per node) and
@@ -278,7 +284,7 @@ impl Problem {
         for (k, x) in keys.iter().enumerate() {
             validate_config(&mesh, x, k)?;
         }
-        Ok(Problem { mesh, keys, material, steps, pins })
+        Ok(Problem { mesh, keys, material, steps, pins, energy: StepEnergy::Paper })
     }
 
     /// The problem as a compact problem file; [`Problem::from_json`] reads it back to an
@@ -297,6 +303,11 @@ impl Problem {
             material: RawMaterial,
             steps: usize,
             pins: &'a [usize],
+            #[serde(skip_serializing_if = "is_paper")]
+            energy: StepEnergy,
+        }
+        fn is_paper(e: &StepEnergy) -> bool {
+            *e == StepEnergy::Paper
         }
         let shell = self.mesh.kind == ElementKind::Shell;
         fn part(k: &[f64], off: usize, shell: bool) -> NodesSer<'_> {
@@ -315,6 +326,7 @@ impl Problem {
             material: RawMaterial { young: self.material.young, poisson: self.material.poisson },
             steps: self.steps,
             pins: &self.pins,
+            energy: self.energy,
         };
         serde_json::to_string(&out).expect("serialising plain numbers cannot fail")
     }
@@ -592,6 +604,8 @@ struct RawProblem {
     directors: Option<Vec<Nodes>>,
     #[serde(default)]
     thickness: Option<f64>,
+    #[serde(default)]
+    energy: Option<StepEnergy>,
 }
 
 #[derive(Serialize)]

@@ -5,6 +5,7 @@
 //! known, `quad`, `node` and `key`.
 
 use crate::element::ElementKind;
+use crate::energy::StepEnergy;
 use crate::error::MorphError;
 use crate::metrics::{self, Metrics};
 use crate::output::path_json;
@@ -22,8 +23,8 @@ pub fn version() -> String {
     env!("CARGO_PKG_VERSION").to_string()
 }
 
-/// Options as JSON: `{"young", "poisson", "steps", "method", "init", "pins", "dim"}`, all
-/// optional. With `"dim": 3` the keys are shells: six values per node (x, y, z, dx, dy, dz).
+/// Options as JSON: `{"young", "poisson", "steps", "method", "init", "pins", "dim",
+/// "energy"}`, all optional (`energy`: `"paper"` or `"symmetric"`, overriding a file's). With `"dim": 3` the keys are shells: six values per node (x, y, z, dx, dy, dz).
 #[derive(Deserialize, Default)]
 #[serde(deny_unknown_fields)]
 struct Options {
@@ -34,6 +35,7 @@ struct Options {
     method: Option<String>,
     init: Option<String>,
     pins: Option<Vec<usize>>,
+    energy: Option<StepEnergy>,
 }
 
 pub(crate) fn js_error(e: &MorphError) -> JsValue {
@@ -86,7 +88,8 @@ fn parse(
         d => return Err(MorphError::BadOption(format!("dim must be 2 or 3, got {d}"))),
     };
     let steps = opts.steps.unwrap_or(64);
-    let problem = Problem::with_kind(kind, quads, keys, material, steps, opts.pins.clone().unwrap_or_default())?;
+    let mut problem = Problem::with_kind(kind, quads, keys, material, steps, opts.pins.clone().unwrap_or_default())?;
+    problem.energy = opts.energy.unwrap_or_default();
     Ok((problem, opts))
 }
 
@@ -205,7 +208,9 @@ fn parse_text(text: &str, options: &str) -> Result<(Problem, Options), MorphErro
     } else {
         serde_json::from_str(options).map_err(|e| MorphError::BadOption(e.to_string()))?
     };
-    Ok((Problem::from_json(text)?, opts))
+    let mut problem = Problem::from_json(text)?;
+    problem.energy = opts.energy.unwrap_or(problem.energy);
+    Ok((problem, opts))
 }
 
 fn solve_problem(
@@ -296,7 +301,7 @@ pub struct MorphResult {
 
 impl MorphResult {
     fn new(problem: &Problem, solution: Solution) -> Self {
-        let metrics = metrics::compute(&problem.mesh, &problem.material, &solution.path);
+        let metrics = metrics::compute(problem, solution.report.energy, &solution.path);
         MorphResult { solution, metrics }
     }
 
@@ -371,6 +376,15 @@ impl MorphResult {
     #[wasm_bindgen(getter, js_name = worstAreaChange)]
     pub fn worst_area_change(&self) -> f64 {
         self.metrics.worst_area_change
+    }
+    /// Per frame, the smallest element area ÷ its key-0 area (near-collapse below 0.1).
+    #[wasm_bindgen(js_name = minAreaRatio)]
+    pub fn min_area_ratio(&self) -> Float64Array {
+        Float64Array::from(&self.metrics.min_area_ratio[..])
+    }
+    /// Per key segment, the largest ÷ median step (1 = even; a snap above 3).
+    pub fn smoothness(&self) -> Float64Array {
+        Float64Array::from(&self.metrics.smoothness[..])
     }
     /// The solve report (levels, iterations, times, notes) as JSON.
     pub fn report(&self) -> String {

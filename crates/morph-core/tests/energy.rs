@@ -1,8 +1,9 @@
-//! The assembled path energy: gradient and sparse Hessian vs finite differences on random
-//! meshes, translation invariance, rigid motions, scaling with E.
+//! The assembled path energy (the paper's and the symmetric step energy): gradient and
+//! sparse Hessian vs finite differences on random meshes, translation invariance, rigid
+//! motions, scaling with E, the free "linearised rotation" step.
 #![cfg(not(target_arch = "wasm32"))]
 
-use morph_core::energy::{energy_gradient, path_energy, FreeMap, HessianPattern};
+use morph_core::energy::{energy_gradient, path_energy, FreeMap, Functional, HessianPattern, StepEnergy};
 use morph_core::path::{fixed_coordinates, linear_path};
 use morph_core::{Material, Mesh};
 use proptest::prelude::*;
@@ -52,33 +53,36 @@ proptest! {
         jitter in prop::collection::vec(-1.0f64..1.0, 7..13),
         noise in prop::collection::vec(-1.0f64..1.0, 11..17),
         angle in -1.2f64..1.2,
+        symmetric in any::<bool>(),
     ) {
         let (mesh, coords, nf) = random_path(&jitter, &noise, angle);
         let (lam, mu) = Material::new(1.0, 0.25).unwrap().plane_stress_lame();
+        let step = if symmetric { StepEnergy::Symmetric } else { StepEnergy::Paper };
+        let fun = Functional { lam, mu, step };
         let mask = [true, false, false, true];
         let fm = FreeMap::new(mesh.n_nodes, 2, nf, &mask, &fixed_coordinates(&mesh, &[]));
         let pat = HessianPattern::new(&mesh, nf, &fm);
         let mut g = vec![0.0; fm.n_free];
         let mut vals = vec![0.0; pat.row_idx.len()];
-        let e = pat.assemble(&mesh, (lam, mu), &coords, &fm, &mut g, &mut vals).unwrap();
-        prop_assert!((e - path_energy(&mesh, lam, mu, &coords, nf).unwrap()).abs() < 1e-12 * (1.0 + e));
+        let e = pat.assemble(&mesh, fun, &coords, &fm, &mut g, &mut vals).unwrap();
+        prop_assert!((e - path_energy(&mesh, fun, &coords, nf).unwrap()).abs() < 1e-12 * (1.0 + e));
         // Gradient vs the gradient-only routine and vs central differences.
         let mut full = vec![0.0; coords.len()];
-        energy_gradient(&mesh, lam, mu, &coords, nf, &mut full).unwrap();
+        energy_gradient(&mesh, fun, &coords, nf, &mut full).unwrap();
         let mut x = vec![0.0; fm.n_free];
         fm.gather(&coords, &mut x);
         let h = 1e-6;
         let eval = |x: &[f64]| {
             let mut c = coords.clone();
             fm.scatter(x, &mut c);
-            path_energy(&mesh, lam, mu, &c, nf).unwrap()
+            path_energy(&mesh, fun, &c, nf).unwrap()
         };
         let grad_at = |x: &[f64]| {
             let mut c = coords.clone();
             fm.scatter(x, &mut c);
             let mut gg = vec![0.0; fm.n_free];
             let mut vv = vec![0.0; pat.row_idx.len()];
-            pat.assemble(&mesh, (lam, mu), &c, &fm, &mut gg, &mut vv).unwrap();
+            pat.assemble(&mesh, fun, &c, &fm, &mut gg, &mut vv).unwrap();
             gg
         };
         // Dense Hessian from the lower-triangle CSC.
@@ -121,13 +125,13 @@ proptest! {
     ) {
         let (mesh, mut coords, nf) = random_path(&jitter, &noise, 0.5);
         let (lam, mu) = Material::default().plane_stress_lame();
-        let e0 = path_energy(&mesh, lam, mu, &coords, nf).unwrap();
+        let e0 = path_energy(&mesh, Functional::paper(lam, mu), &coords, nf).unwrap();
         let m = 2 * mesh.n_nodes;
         for a in 0..mesh.n_nodes {
             coords[frame * m + 2 * a] += t[0];
             coords[frame * m + 2 * a + 1] += t[1];
         }
-        let e1 = path_energy(&mesh, lam, mu, &coords, nf).unwrap();
+        let e1 = path_energy(&mesh, Functional::paper(lam, mu), &coords, nf).unwrap();
         prop_assert!((e0 - e1).abs() < 1e-10 * (1.0 + e0), "{} vs {}", e0, e1);
     }
 
@@ -141,16 +145,37 @@ proptest! {
         let x1: Vec<f64> = x0.chunks(2).flat_map(|p| [p[0] + d[0], p[1] + d[1]]).collect();
         let path = linear_path(&[x0.clone(), x1], 5, 2);
         let (lam, mu) = Material::default().plane_stress_lame();
-        let e = path_energy(&mesh, lam, mu, &path.coords, path.n_frames).unwrap();
-        prop_assert!(e.abs() < 1e-20 * (1.0 + d[0] * d[0] + d[1] * d[1]) + 1e-24, "U = {}", e);
+        for step in [StepEnergy::Paper, StepEnergy::Symmetric] {
+            let e = path_energy(&mesh, Functional { lam, mu, step }, &path.coords, path.n_frames).unwrap();
+            prop_assert!(e.abs() < 1e-20 * (1.0 + d[0] * d[0] + d[1] * d[1]) + 1e-24, "{:?}: U = {}", step, e);
+        }
         // A deforming path: U is linear in E.
         let (_, y0) = grid(2, 3, &jitter);
         let y1: Vec<f64> = y0.iter().enumerate().map(|(i, v)| if i % 2 == 0 { 1.5 * v } else { *v }).collect();
         let p2 = linear_path(&[y0, y1], 4, 2);
         let (l1, m1) = Material::new(1.0, 0.3).unwrap().plane_stress_lame();
         let (l2, m2) = Material::new(young, 0.3).unwrap().plane_stress_lame();
-        let u1 = path_energy(&mesh, l1, m1, &p2.coords, p2.n_frames).unwrap();
-        let u2 = path_energy(&mesh, l2, m2, &p2.coords, p2.n_frames).unwrap();
+        let u1 = path_energy(&mesh, Functional::paper(l1, m1), &p2.coords, p2.n_frames).unwrap();
+        let u2 = path_energy(&mesh, Functional::paper(l2, m2), &p2.coords, p2.n_frames).unwrap();
         prop_assert!((u2 - young * u1).abs() < 1e-12 * u2.abs());
+    }
+}
+
+/// Eq. 8's linear strain leaves the step u = θJ(X − c) (J the 90° rotation) free from the
+/// previous frame for any θ: a rotation by atan θ plus a growth by √(1+θ²). Measured from
+/// both ends it costs: the grown frame's stiffness sees the step's strain.
+#[test]
+fn linearised_rotation_is_free_only_under_the_paper_energy() {
+    let (mesh, x0) = grid(2, 3, &[0.3, -0.2, 0.5, 0.1, -0.4, 0.2, 0.0]);
+    let c = [1.5, 1.0];
+    for theta in [0.1, 0.5, 1.0] {
+        let x1: Vec<f64> =
+            x0.chunks(2).flat_map(|p| [p[0] - theta * (p[1] - c[1]), p[1] + theta * (p[0] - c[0])]).collect();
+        let path = linear_path(&[x0.clone(), x1], 1, 2);
+        let (lam, mu) = Material::default().plane_stress_lame();
+        let paper = path_energy(&mesh, Functional::paper(lam, mu), &path.coords, 2).unwrap();
+        let sym = path_energy(&mesh, Functional { lam, mu, step: StepEnergy::Symmetric }, &path.coords, 2).unwrap();
+        assert!(paper.abs() < 1e-12, "θ = {theta}: paper U = {paper}");
+        assert!(sym > 1e-3 * theta * theta, "θ = {theta}: symmetric U = {sym}");
     }
 }

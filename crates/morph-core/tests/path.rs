@@ -4,6 +4,7 @@
 
 mod common;
 use common::load_case;
+use morph_core::energy::StepEnergy;
 use morph_core::metrics;
 use morph_core::path::{baseline, ladder, solve, SolveOptions};
 use morph_core::solve::{Init, Method, StopReason};
@@ -87,7 +88,7 @@ fn rotation_by_180_degrees_stays_rigid_with_arap() {
     let p = bar_rot180();
     let s = solve_with(&p, Method::Newton, Init::Arap, 64);
     assert!(s.report.converged);
-    let m = metrics::compute(&p.mesh, &p.material, &s.path);
+    let m = metrics::compute(&p, StepEnergy::Paper, &s.path);
     assert_eq!(m.inverted_count, 0);
     assert!(m.worst_area_change < 0.05, "worst area change {}", m.worst_area_change);
     // The near-rigid optimum, about 1.9e-3 (the collapsed ladder gives ~1.23).
@@ -181,8 +182,8 @@ fn baselines_and_optimum_are_ordered() {
     assert!(opt.energy <= arap.energy && arap.energy < lin.energy);
     assert!(rel(arap.energy, opt.energy) < 0.1, "ARAP within a few per cent: {} vs {}", arap.energy, opt.energy);
     // The optimum keeps the bar's width; the linear blend squeezes it.
-    let ml = metrics::compute(&p.mesh, &p.material, &lin.path);
-    let mo = metrics::compute(&p.mesh, &p.material, &opt.path);
+    let ml = metrics::compute(&p, StepEnergy::Paper, &lin.path);
+    let mo = metrics::compute(&p, StepEnergy::Paper, &opt.path);
     assert!(mo.worst_area_change < ml.worst_area_change);
 }
 
@@ -207,7 +208,7 @@ fn near_half_turns_find_the_near_rigid_path_by_default() {
         let p = bar_rotated(deg);
         let s = solve(&p, &SolveOptions::default(), &mut |_| true).unwrap();
         assert!(s.report.converged, "{deg}°: {:?}", s.report);
-        let m = metrics::compute(&p.mesh, &p.material, &s.path);
+        let m = metrics::compute(&p, StepEnergy::Paper, &s.path);
         assert_eq!(m.inverted_count, 0, "{deg}°");
         assert!(s.energy < 5e-3, "{deg}°: U = {} ({:?})", s.energy, s.report.notes);
         let arap = solve_with(&p, Method::Newton, Init::Arap, 64);
@@ -256,4 +257,98 @@ fn equal_keys_rest_and_repeated_keys_split() {
         (solve_with(&abb, Method::Newton, Init::Linear, 16), solve_with(&ab, Method::Newton, Init::Linear, 16));
     assert!(s3.report.converged);
     assert!(rel(s3.energy, s2.energy) < 1e-12, "{} vs {}", s3.energy, s2.energy);
+}
+
+/// `p` with key 1 replaced by key 0 moved rigidly: rotated by `deg` about the origin and
+/// shifted by `t` (positions only; a shell's directors are rotated too).
+fn rigid_copy(p: &Problem, deg: f64, t: [f64; 3]) -> Problem {
+    let (nd, dim) = (p.mesh.node_dofs(), p.mesh.kind.dim());
+    let (c, s) = (deg.to_radians().cos(), deg.to_radians().sin());
+    let mut q = p.clone();
+    q.keys.truncate(2);
+    q.keys[1] = p.keys[0].clone();
+    for node in q.keys[1].chunks_mut(nd) {
+        for (off, shift) in [(0, true), (3, false)] {
+            if off + dim > nd {
+                continue;
+            }
+            let (x, y) = (node[off], node[off + 1]);
+            node[off] = c * x - s * y;
+            node[off + 1] = s * x + c * y;
+            if shift {
+                for d in 0..dim {
+                    node[off + d] += t[d];
+                }
+            }
+        }
+    }
+    q
+}
+
+#[test]
+fn rigid_motions_converge_in_a_few_iterations_with_every_frame() {
+    let bar = load_case("bar-arch");
+    let vase =
+        Problem::from_json(&std::fs::read_to_string(common::cases_dir().join("../web/demos/3d/vase.json")).unwrap())
+            .unwrap();
+    let cases = [
+        ("bar translated", rigid_copy(&bar, 0.0, [3.0, 1.0, 0.0]), 16),
+        ("bar translated far", rigid_copy(&bar, 0.0, [4e4, -2e4, 0.0]), 16),
+        ("bar identical keys", rigid_copy(&bar, 0.0, [0.0; 3]), 16),
+        ("vase translated", rigid_copy(&vase, 0.0, [0.5, -1.0, 2.0]), 16),
+    ];
+    for (name, p, steps) in cases {
+        for step in [StepEnergy::Paper, StepEnergy::Symmetric] {
+            let opts = SolveOptions { steps: Some(steps), energy: Some(step), ..Default::default() };
+            let s = solve(&p, &opts, &mut |_| true).unwrap();
+            let scale = morph_core::path::MorphScale::of(&p).energy.max(p.material.young);
+            assert!(s.report.converged, "{name} {step:?}: {:?}", s.report);
+            assert_eq!(s.path.n_frames, steps + 1, "{name} {step:?}");
+            assert_eq!(s.report.init, Init::Linear, "{name} {step:?}: no fallback needed: {:?}", s.report.notes);
+            assert!(s.energy.abs() < 1e-12 * scale, "{name} {step:?}: U = {} (scale {scale})", s.energy);
+            for l in &s.report.levels {
+                assert!(l.iterations <= 3, "{name} {step:?}: {} iterations at {} steps", l.iterations, l.steps);
+            }
+        }
+    }
+}
+
+#[test]
+fn a_single_translated_quad_converges() {
+    // ../shared/cases/hostile/translation-no-converge.json: 200 Newton iterations per level
+    // and "did not converge" before the zero-energy test.
+    let p = Problem::from_json(
+        r#"{"format": "actual-morph/problem", "version": 1, "quads": [[0, 1, 3, 2]],
+            "keys": [[[0, 0], [1, 0], [0, 1], [1, 1]], [[3, 1], [4, 1], [3, 2], [4, 2]]], "steps": 8}"#,
+    )
+    .unwrap();
+    let s = solve(&p, &SolveOptions::default(), &mut |_| true).unwrap();
+    assert!(s.report.converged && s.path.n_frames == 9, "{:?}", s.report);
+    assert!(s.energy < 1e-24, "U = {}", s.energy);
+}
+
+/// The solve works in units of the problem's size and stiffness (exact powers of two), so
+/// a tiny, huge or very stiff copy of a case takes the same iterations and its U scales
+/// exactly: U ∝ E·length² in the plane.
+#[test]
+fn units_do_not_change_the_solve() {
+    let bar = load_case("bar-arch");
+    let base = solve(&bar, &SolveOptions { steps: Some(16), ..Default::default() }, &mut |_| true).unwrap();
+    for (length, young) in [(1e-100, 1.0), (2f64.powi(-300), 1.0), (1e25, 1.0), (1.0, 1e300), (1e-50, 1e-200)] {
+        let mut p = bar.clone();
+        p.keys.iter_mut().flatten().for_each(|c| *c *= length);
+        p.material.young = young;
+        let s = solve(&p, &SolveOptions { steps: Some(16), ..Default::default() }, &mut |_| true).unwrap();
+        let what = format!("length {length:e}, E {young:e}");
+        assert!(s.report.converged, "{what}: {:?}", s.report);
+        let expect = base.energy * young * length * length;
+        assert!(rel(s.energy, expect) < 1e-9, "{what}: U = {:e}, expected {expect:e}", s.energy);
+        assert!(s.report.levels.iter().all(|l| l.gradient_norm.is_finite() && l.energy.is_finite()), "{what}");
+        let its: Vec<usize> = s.report.levels.iter().map(|l| l.iterations).collect();
+        let base_its: Vec<usize> = base.report.levels.iter().map(|l| l.iterations).collect();
+        assert_eq!(its, base_its, "{what}");
+        let worst =
+            s.path.coords.iter().zip(&base.path.coords).map(|(a, b)| (a / length - b).abs()).fold(0.0, f64::max);
+        assert!(worst < 1e-9, "{what}: path differs by {worst}");
+    }
 }

@@ -222,6 +222,24 @@ fn defaults_and_explicit_fields() {
 }
 
 #[test]
+fn the_step_energy_field() {
+    use morph_core::energy::StepEnergy;
+    assert_eq!(parse(&square()).unwrap().energy, StepEnergy::Paper);
+    let mut v = square();
+    v["energy"] = json!("symmetric");
+    let p = parse(&v).unwrap();
+    assert_eq!(p.energy, StepEnergy::Symmetric);
+    assert_eq!(Problem::from_json(&p.to_json()).unwrap(), p, "the field round-trips");
+    v["energy"] = json!("paper");
+    assert!(!parse(&v).unwrap().to_json().contains("energy"), "the default is left out");
+    v["energy"] = json!("green-lagrange");
+    match parse(&v) {
+        Err(MorphError::MalformedJson(m)) => assert!(m.contains("paper") && m.contains("symmetric"), "{m}"),
+        r => panic!("{r:?}"),
+    }
+}
+
+#[test]
 fn three_keys_frames() {
     let mut v = square();
     v["keys"].as_array_mut().unwrap().push(json!([[0, 0], [2, 0], [2, 2], [0, 2]]));
@@ -742,6 +760,9 @@ fn sample_solution(n_frames: usize) -> Solution {
         report: SolveReport {
             method: Method::Newton,
             init: Init::Linear,
+            energy: morph_core::energy::StepEnergy::Symmetric,
+            smoothness: vec![1.25],
+            detour: vec![1.5],
             levels: vec![LevelReport {
                 steps: n_frames - 1,
                 frames: n_frames,

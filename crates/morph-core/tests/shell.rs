@@ -4,7 +4,7 @@
 #![cfg(not(target_arch = "wasm32"))]
 
 use morph_core::element::ElementKind;
-use morph_core::energy::{energy_gradient, path_energy, FreeMap, HessianPattern};
+use morph_core::energy::{energy_gradient, path_energy, FreeMap, Functional, HessianPattern, StepEnergy};
 use morph_core::path::{fixed_coordinates, linear_path, solve, SolveOptions};
 use morph_core::shell::element::{min_gauss_det, step_energy, step_energy_derivatives, step_energy_gradient, volume};
 use morph_core::{Material, Mesh, MorphError, Problem};
@@ -198,9 +198,16 @@ fn saddle(rows: usize, cols: usize, twist: f64) -> (Mesh, Vec<f64>) {
 
 #[test]
 fn assembled_shell_gradient_and_hessian_match_finite_differences() {
+    for step in [StepEnergy::Paper, StepEnergy::Symmetric] {
+        shell_derivatives_match(step);
+    }
+}
+
+fn shell_derivatives_match(step: StepEnergy) {
     let (mesh, x0) = saddle(2, 2, 0.2);
     let (_, x1) = saddle(2, 2, -0.3);
     let (lam, mu) = Material::new(1.0, 0.3).unwrap().lame_3d();
+    let fun = Functional { lam, mu, step };
     let mut path = linear_path(&[x0, x1], 3, 6);
     let m = 6 * mesh.n_nodes;
     for (i, v) in path.coords[m..3 * m].iter_mut().enumerate() {
@@ -212,10 +219,10 @@ fn assembled_shell_gradient_and_hessian_match_finite_differences() {
     let pat = HessianPattern::new(&mesh, nf, &fm);
     let mut g = vec![0.0; fm.n_free];
     let mut vals = vec![0.0; pat.row_idx.len()];
-    let e = pat.assemble(&mesh, (lam, mu), &path.coords, &fm, &mut g, &mut vals).unwrap();
-    assert!((e - path_energy(&mesh, lam, mu, &path.coords, nf).unwrap()).abs() < 1e-12 * e);
+    let e = pat.assemble(&mesh, fun, &path.coords, &fm, &mut g, &mut vals).unwrap();
+    assert!((e - path_energy(&mesh, fun, &path.coords, nf).unwrap()).abs() < 1e-12 * e);
     let mut full = vec![0.0; path.coords.len()];
-    energy_gradient(&mesh, lam, mu, &path.coords, nf, &mut full).unwrap();
+    energy_gradient(&mesh, fun, &path.coords, nf, &mut full).unwrap();
     let mut gx = vec![0.0; fm.n_free];
     fm.gather(&full, &mut gx);
     // Dense Hessian from the lower CSC.
@@ -239,20 +246,20 @@ fn assembled_shell_gradient_and_hessian_match_finite_differences() {
         xa[i] += h;
         xb[i] -= h;
         fm.scatter(&xa, &mut c);
-        let ea = path_energy(&mesh, lam, mu, &c, nf).unwrap();
+        let ea = path_energy(&mesh, fun, &c, nf).unwrap();
         let mut ga = vec![0.0; c.len()];
-        energy_gradient(&mesh, lam, mu, &c, nf, &mut ga).unwrap();
+        energy_gradient(&mesh, fun, &c, nf, &mut ga).unwrap();
         fm.scatter(&xb, &mut c);
-        let eb = path_energy(&mesh, lam, mu, &c, nf).unwrap();
+        let eb = path_energy(&mesh, fun, &c, nf).unwrap();
         let mut gb = vec![0.0; c.len()];
-        energy_gradient(&mesh, lam, mu, &c, nf, &mut gb).unwrap();
+        energy_gradient(&mesh, fun, &c, nf, &mut gb).unwrap();
         assert!(((ea - eb) / (2.0 * h) - g[i]).abs() < 1e-6 * gscale);
         assert!((gx[i] - g[i]).abs() < 1e-12 * gscale);
         let (mut fa, mut fb) = (vec![0.0; n], vec![0.0; n]);
         fm.gather(&ga, &mut fa);
         fm.gather(&gb, &mut fb);
         for j in 0..n {
-            assert!(((fa[j] - fb[j]) / (2.0 * h) - hd[i * n + j]).abs() < 1e-5 * hscale, "H[{i}][{j}]");
+            assert!(((fa[j] - fb[j]) / (2.0 * h) - hd[i * n + j]).abs() < 1e-5 * hscale, "{step:?}: H[{i}][{j}]");
         }
     }
 }
@@ -318,13 +325,13 @@ fn a_3d_path_solves_with_newton_below_the_linear_blend() {
     assert_eq!(levels.iter().map(|l| l.1.n_frames).collect::<Vec<_>>(), [3, 5, 9]);
     assert_eq!(levels[2].1, sol.path);
     let lin = linear_path(&p.keys, p.steps, 6);
-    let u_lin = path_energy(&p.mesh, lam, mu, &lin.coords, lin.n_frames).unwrap();
+    let u_lin = path_energy(&p.mesh, Functional::paper(lam, mu), &lin.coords, lin.n_frames).unwrap();
     assert!(sol.energy < u_lin && sol.energy > 0.0, "U {} vs linear {u_lin}", sol.energy);
     assert_eq!(sol.path.n_frames, 9);
     // The keys are kept and the reported energy is the path's.
     assert_eq!(sol.path.frame(0), &p.keys[0][..]);
     assert_eq!(sol.path.frame(8), &p.keys[1][..]);
-    let u = path_energy(&p.mesh, lam, mu, &sol.path.coords, sol.path.n_frames).unwrap();
+    let u = path_energy(&p.mesh, Functional::paper(lam, mu), &sol.path.coords, sol.path.n_frames).unwrap();
     assert!((u - sol.energy).abs() < 1e-12 * u);
     // A 3D path file round-trips.
     let text = morph_core::output::path_json(&sol, None);
@@ -341,12 +348,12 @@ fn the_disk_to_vase_demo_solves_to_65_frames_without_inverted_elements() {
     let sol = solve(&p, &SolveOptions::default(), &mut |_| true).unwrap();
     assert!(sol.report.converged, "{:?}", sol.report);
     assert_eq!(sol.path.n_frames, 65);
-    let m = morph_core::metrics::compute(&p.mesh, &p.material, &sol.path);
+    let m = morph_core::metrics::compute(&p, morph_core::energy::StepEnergy::Paper, &sol.path);
     assert_eq!(m.inverted_count, 0);
     assert!(sol.energy.is_finite() && sol.energy > 0.0);
     let (lam, mu) = p.material.lame_3d();
     let lin = linear_path(&p.keys, 64, 6);
-    let u_lin = path_energy(&p.mesh, lam, mu, &lin.coords, lin.n_frames).unwrap();
+    let u_lin = path_energy(&p.mesh, Functional::paper(lam, mu), &lin.coords, lin.n_frames).unwrap();
     assert!(sol.energy < u_lin, "U {} vs the linear blend's {u_lin}", sol.energy);
     // The last frame is the vase.
     assert_eq!(sol.path.frame(64), &p.keys[1][..]);

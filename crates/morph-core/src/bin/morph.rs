@@ -2,9 +2,9 @@
 //!
 //! ```text
 //! morph solve PROBLEM.json [--method newton|lbfgs|gradient] [--init linear|arap] [--steps N]
-//!             [--start PATH.json] [-o PATH.json] [--quiet]
-//! morph linear PROBLEM.json [--steps N] [-o PATH.json]
-//! morph arap PROBLEM.json [--steps N] [-o PATH.json]
+//!             [--energy paper|symmetric] [--start PATH.json] [-o PATH.json] [--quiet]
+//! morph linear PROBLEM.json [--steps N] [--energy paper|symmetric] [-o PATH.json]
+//! morph arap PROBLEM.json [--steps N] [--energy paper|symmetric] [-o PATH.json]
 //! ```
 //! The path file goes to stdout unless `-o` is given; per-level progress goes to stderr.
 //! Exit code 0 on success, 1 on a bad problem or failed solve, 2 on bad usage.
@@ -17,7 +17,7 @@ use morph_core::Problem;
 use std::process::ExitCode;
 
 const USAGE: &str = "usage: morph solve|linear|arap PROBLEM.json [--method newton|lbfgs|gradient] \
-[--init linear|arap] [--steps N] [--start PATH.json] [-o PATH.json] [--quiet]";
+[--init linear|arap] [--steps N] [--energy paper|symmetric] [--start PATH.json] [-o PATH.json] [--quiet]";
 
 struct Args {
     command: String,
@@ -48,6 +48,7 @@ fn parse_args(mut it: impl Iterator<Item = String>) -> Result<Args, String> {
                 let v = value("--steps")?;
                 opts.steps = Some(v.parse().map_err(|_| format!("--steps: '{v}' is not a whole number"))?);
             }
+            "--energy" => opts.energy = Some(value("--energy")?.parse().map_err(|e| format!("{e}"))?),
             "--start" if command == "solve" => start = Some(value("--start")?),
             "-o" | "--output" => output = Some(value("-o")?),
             "--quiet" | "-q" => quiet = true,
@@ -62,7 +63,8 @@ fn parse_args(mut it: impl Iterator<Item = String>) -> Result<Args, String> {
 
 fn run(args: &Args) -> Result<(), String> {
     let text = std::fs::read_to_string(&args.input).map_err(|e| format!("{}: {e}", args.input))?;
-    let problem = Problem::from_json(&text).map_err(|e| format!("{}: {e}", args.input))?;
+    let mut problem = Problem::from_json(&text).map_err(|e| format!("{}: {e}", args.input))?;
+    problem.energy = args.opts.energy.unwrap_or(problem.energy);
     let mut opts = args.opts.clone();
     if let Some(p) = &args.start {
         let text = std::fs::read_to_string(p).map_err(|e| format!("{p}: {e}"))?;
@@ -97,7 +99,7 @@ fn run(args: &Args) -> Result<(), String> {
             solution.energy, solution.path.n_frames, solution.report.total_ms
         );
     }
-    let m = metrics::compute(&problem.mesh, &problem.material, &solution.path);
+    let m = metrics::compute(&problem, solution.report.energy, &solution.path);
     let json = path_json(&solution, Some(&m.to_json()));
     match &args.output {
         Some(p) => std::fs::write(p, json + "\n").map_err(|e| format!("{p}: {e}"))?,

@@ -1,6 +1,7 @@
 //! Steepest descent (the paper's gradient method) with a backtracking Armijo line search;
 //! each search starts from twice the last accepted step. Converged when
-//! ‖∇U‖ ≤ `gtol`·‖∇U₀‖. Slow on purpose: it shows why the paper needed minutes.
+//! ‖∇U‖ ≤ `gtol`·‖∇U₀‖ (or U ≤ the objective's `zero_energy`). Slow on purpose: it
+//! shows why the paper needed minutes.
 
 use super::lbfgs::FirstOrderSettings;
 use super::objective::{backtrack, norm, Objective};
@@ -28,7 +29,7 @@ pub fn minimize(
         if !on_iter(&IterInfo { iteration: it, energy: e, gradient_norm: gn }) {
             return None;
         }
-        if gn <= s.gtol * g0 {
+        if gn <= s.gtol * g0 || gn <= obj.zero_gradient || e <= obj.zero_energy {
             obj.energy(&x);
             return Some(LevelOutcome { iterations: it, energy: e, gradient_norm: gn, stop: StopReason::Converged });
         }

@@ -1,7 +1,8 @@
 //! Limited-memory BFGS (the paper's quasi-Newton method), two-loop recursion, backtracking
 //! Armijo line search; a pair with sᵀy ≤ 0 is skipped. Converged when
-//! ‖∇U‖ ≤ `gtol`·‖∇U₀‖, or (L-BFGS only) when an iteration lowers U by less than
-//! `ftol`·U: near the optimum the gradient test can sit below round-off.
+//! ‖∇U‖ ≤ `gtol`·‖∇U₀‖ or U ≤ the objective's `zero_energy`, or (L-BFGS only) when an
+//! iteration lowers U by less than `ftol`·U: near the optimum the gradient test can sit
+//! below round-off.
 
 use super::objective::{backtrack, dot, norm, Objective};
 use super::{IterInfo, LevelOutcome, StopReason};
@@ -49,7 +50,7 @@ pub fn minimize(
         if !on_iter(&IterInfo { iteration: it, energy: e, gradient_norm: gn }) {
             return None;
         }
-        if gn <= s.gtol * g0 {
+        if gn <= s.gtol * g0 || gn <= obj.zero_gradient || e <= obj.zero_energy {
             obj.energy(&x);
             return Some(LevelOutcome { iterations: it, energy: e, gradient_norm: gn, stop: StopReason::Converged });
         }

@@ -63,6 +63,18 @@ pub enum StopReason {
     LineSearchFailed,
     /// Nothing to optimise (every node fixed).
     NoUnknowns,
+    /// Newton: the gradient vanished at the problem's scale where the Hessian is not
+    /// positive definite: a saddle (a uniform growth's linear blend under the paper's
+    /// energy) or a flat valley. First-order optimal; no descent direction is shown.
+    Stationary,
+}
+
+impl StopReason {
+    /// The level passed a stop test: the optimum, a rigid motion, a stationary point, or
+    /// nothing to solve.
+    pub fn is_success(self) -> bool {
+        matches!(self, StopReason::Converged | StopReason::NoUnknowns | StopReason::Stationary)
+    }
 }
 
 /// One rung of the ladder (or the single ARAP-started solve).
@@ -87,10 +99,18 @@ pub struct LevelReport {
 pub struct SolveReport {
     pub method: Method,
     pub init: Init,
+    /// The step energy minimised (and every energy reported).
+    pub energy: crate::energy::StepEnergy,
     pub levels: Vec<LevelReport>,
     /// Every level reached its convergence test.
     pub converged: bool,
     pub total_ms: f64,
+    /// Per key segment: the largest step's largest nodal displacement ÷ the median step's
+    /// (1 for even spacing; see [`crate::metrics::smoothness`]).
+    pub smoothness: Vec<f64>,
+    /// Per key segment: the nodes' path length ÷ their key-to-key distance (1 for
+    /// straight motion; see [`crate::metrics::detour`]).
+    pub detour: Vec<f64>,
     /// Free-text notes (e.g. a fallback that was taken).
     pub notes: Vec<String>,
 }

@@ -6,7 +6,10 @@
 //! H + μI not positive definite (the path energy is not convex far from the optimum);
 //! it shrinks ×10 after each accepted step. Convergence: the Newton decrement
 //! λ² = −∇Uᵀp ≤ `rtol`·U (or ≤ `atol`), or a full undamped step taken from
-//! λ² ≤ 0.1·√rtol·U (quadratic convergence then puts the next decrement below the test).
+//! λ² ≤ 0.1·√rtol·U (quadratic convergence then puts the next decrement below the test),
+//! or U ≤ the objective's `zero_energy` (U ≥ 0: a rigid motion's optimum is U = 0, where
+//! the Hessian is singular and the decrement relative to U means nothing), or
+//! ‖∇U‖ ≤ its `zero_gradient` (stationary at the problem's scale).
 
 use super::objective::{backtrack, dot, norm, Objective};
 use super::{IterInfo, LevelOutcome, StopReason};
@@ -124,9 +127,17 @@ pub fn minimize(
         if !on_iter(&IterInfo { iteration: it, energy: e, gradient_norm: gn }) {
             return None;
         }
-        if gn == 0.0 {
-            // Exactly stationary (e.g. every frame at rest): nothing to improve.
+        if e <= obj.zero_energy {
+            // U at round-off of the problem's scale (a rigid motion): U ≥ 0, so nothing
+            // can improve by more than U.
             return Some(LevelOutcome { iterations: it, energy: e, gradient_norm: gn, stop: StopReason::Converged });
+        }
+        if gn <= obj.zero_gradient {
+            // Stationary at the problem's scale: a minimum if H is positive definite.
+            *factorizations += 1;
+            p.copy_from_slice(&g);
+            let stop = if factor.solve(&values, &mut p) { StopReason::Converged } else { StopReason::Stationary };
+            return Some(LevelOutcome { iterations: it, energy: e, gradient_norm: gn, stop });
         }
         let scale = (0..n).map(|c| values[pattern.col_ptr[c] as usize].abs()).sum::<f64>() / n as f64;
         let scale = if scale > 0.0 { scale } else { 1.0 };

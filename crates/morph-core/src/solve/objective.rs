@@ -1,25 +1,43 @@
 //! The path energy as a function of the free coordinates only.
 
-use crate::energy::{energy_gradient, path_energy, FreeMap, HessianPattern};
+use crate::energy::{energy_gradient, path_energy, FreeMap, Functional, HessianPattern};
 use crate::mesh::Mesh;
 
 /// U restricted to the unknowns: fixed coordinates (keys, pins, gauge nodes) are held in
 /// `coords`, unknowns are scattered into it before each evaluation.
 pub struct Objective<'a> {
     pub mesh: &'a Mesh,
-    pub lam: f64,
-    pub mu: f64,
+    pub functional: Functional,
     pub n_frames: usize,
     pub fm: &'a FreeMap,
     pub coords: Vec<f64>,
+    /// U at or below which the unknowns are optimal to within round-off, a stop test for
+    /// every method: U ≥ 0 always, so U itself bounds the gap to the optimum. Set from
+    /// the problem's energy scale (see [`crate::path::MorphScale`]) for rigid motions,
+    /// whose U = 0 optimum leaves Newton's decrement test nothing relative to test.
+    pub zero_energy: f64,
+    /// ‖∇U‖ at or below which the unknowns are stationary (no first-order decrease is
+    /// left at the problem's scale), a stop test for every method: a uniform growth's
+    /// linear blend is such a point, where the Hessian is indefinite and damped Newton
+    /// steps vanish.
+    pub zero_gradient: f64,
     full_grad: Vec<f64>,
 }
 
 impl<'a> Objective<'a> {
     /// `coords` is the full path; its fixed coordinates stay as given.
-    pub fn new(mesh: &'a Mesh, lam: f64, mu: f64, n_frames: usize, fm: &'a FreeMap, coords: Vec<f64>) -> Self {
+    pub fn new(mesh: &'a Mesh, functional: Functional, n_frames: usize, fm: &'a FreeMap, coords: Vec<f64>) -> Self {
         let n = coords.len();
-        Objective { mesh, lam, mu, n_frames, fm, coords, full_grad: vec![0.0; n] }
+        Objective {
+            mesh,
+            functional,
+            n_frames,
+            fm,
+            coords,
+            zero_energy: 0.0,
+            zero_gradient: 0.0,
+            full_grad: vec![0.0; n],
+        }
     }
 
     /// The unknowns of the current `coords`.
@@ -32,13 +50,13 @@ impl<'a> Objective<'a> {
     /// U at unknowns `x` (`None` if undefined: a reference element inverted).
     pub fn energy(&mut self, x: &[f64]) -> Option<f64> {
         self.fm.scatter(x, &mut self.coords);
-        path_energy(self.mesh, self.lam, self.mu, &self.coords, self.n_frames).filter(|e| e.is_finite())
+        path_energy(self.mesh, self.functional, &self.coords, self.n_frames).filter(|e| e.is_finite())
     }
 
     /// U and ∇U over the unknowns.
     pub fn gradient(&mut self, x: &[f64], g: &mut [f64]) -> Option<f64> {
         self.fm.scatter(x, &mut self.coords);
-        let e = energy_gradient(self.mesh, self.lam, self.mu, &self.coords, self.n_frames, &mut self.full_grad)?;
+        let e = energy_gradient(self.mesh, self.functional, &self.coords, self.n_frames, &mut self.full_grad)?;
         self.fm.gather(&self.full_grad, g);
         Some(e).filter(|e| e.is_finite() && g.iter().all(|v| v.is_finite()))
     }
@@ -46,7 +64,7 @@ impl<'a> Objective<'a> {
     /// U, ∇U and the Hessian values in `pattern`'s layout.
     pub fn hessian(&mut self, pattern: &HessianPattern, x: &[f64], g: &mut [f64], values: &mut [f64]) -> Option<f64> {
         self.fm.scatter(x, &mut self.coords);
-        let e = pattern.assemble(self.mesh, (self.lam, self.mu), &self.coords, self.fm, g, values)?;
+        let e = pattern.assemble(self.mesh, self.functional, &self.coords, self.fm, g, values)?;
         Some(e).filter(|e| e.is_finite() && g.iter().all(|v| v.is_finite()))
     }
 }

@@ -1,0 +1,71 @@
+//! The end-of-segment snap of the paper's energy on a twist, and the symmetric step energy
+//! that removes it (issue 11), on `cases/scale/swirl16.json` and `swirl64.json` (a square,
+//! centre twisted 90°). Reference values: an independent exact-Newton solver.
+#![cfg(not(target_arch = "wasm32"))]
+
+mod common;
+use common::load_case;
+use morph_core::energy::StepEnergy;
+use morph_core::metrics;
+use morph_core::path::{solve, Solution, SolveOptions};
+
+fn solve_swirl(name: &str, steps: usize, energy: StepEnergy) -> Solution {
+    let p = load_case(&format!("scale/{name}"));
+    let opts = SolveOptions { steps: Some(steps), energy: Some(energy), ..Default::default() };
+    let s = solve(&p, &opts, &mut |_| true).unwrap();
+    assert!(s.report.converged, "{name} {steps} {energy:?}: {:?}", s.report);
+    s
+}
+
+fn rel(a: f64, b: f64) -> f64 {
+    (a - b).abs() / b.abs()
+}
+
+#[test]
+fn swirl_snaps_under_the_paper_energy_and_not_under_the_symmetric_one() {
+    let p = load_case("scale/swirl16");
+    let mut paper_ratios = Vec::new();
+    for steps in [16, 32, 64, 128] {
+        let paper = solve_swirl("swirl16", steps, StepEnergy::Paper);
+        let sym = solve_swirl("swirl16", steps, StepEnergy::Symmetric);
+        let (rp, rs) = (paper.report.smoothness[0], sym.report.smoothness[0]);
+        // The metric in the path file is the report's.
+        assert_eq!(metrics::compute(&p, StepEnergy::Symmetric, &sym.path).smoothness, sym.report.smoothness);
+        assert!(rp > 8.0, "paper at {steps} steps: largest ÷ median step {rp}");
+        assert!(rs < 1.2, "symmetric at {steps} steps: largest ÷ median step {rs}");
+        // The last step of the paper path carries a large, step-count independent share.
+        let sizes = metrics::step_sizes(&p.mesh, &paper.path);
+        assert!(*sizes.last().unwrap() > 0.5, "paper's last step at {steps} steps: {}", sizes.last().unwrap());
+        // The report says so under `paper`, and names the remedy; not under `symmetric`.
+        assert!(paper.report.notes.iter().any(|n| n.contains("snaps") && n.contains("symmetric")));
+        assert!(!sym.report.notes.iter().any(|n| n.contains("snaps")));
+        paper_ratios.push(rp);
+    }
+    // The snap does not shrink with more frames: the ratio grows with the step count.
+    assert!(paper_ratios.windows(2).all(|w| w[1] > 1.5 * w[0]), "{paper_ratios:?}");
+}
+
+#[test]
+fn swirl_energies_match_the_reference_solver() {
+    // 64·U at 64 steps on swirl16, from the reference solver: paper 4.396, symmetric 4.456.
+    let paper = solve_swirl("swirl16", 64, StepEnergy::Paper);
+    let sym = solve_swirl("swirl16", 64, StepEnergy::Symmetric);
+    assert!(rel(64.0 * paper.energy, 4.396) < 5e-4, "paper 64·U = {}", 64.0 * paper.energy);
+    assert!(rel(64.0 * sym.energy, 4.456) < 5e-4, "symmetric 64·U = {}", 64.0 * sym.energy);
+    // swirl64 at 64 steps, to the reference solver's digits.
+    let paper = solve_swirl("swirl64", 64, StepEnergy::Paper);
+    assert!(rel(paper.energy, 0.0723769336734) < 1e-8, "swirl64 paper U = {:.13}", paper.energy);
+    let sym = solve_swirl("swirl64", 64, StepEnergy::Symmetric);
+    assert!(rel(sym.energy, 0.0740485941883) < 1e-8, "swirl64 symmetric U = {:.13}", sym.energy);
+    assert!(sym.report.smoothness[0] < 1.1, "swirl64 symmetric: {}", sym.report.smoothness[0]);
+}
+
+#[test]
+fn demos_do_not_snap() {
+    for name in ["bar-arch", "bar-rot90", "gymnast-ab"] {
+        let p = load_case(name);
+        let s = solve(&p, &SolveOptions { steps: Some(32), ..Default::default() }, &mut |_| true).unwrap();
+        assert!(s.report.smoothness.iter().all(|&r| r < 1.5), "{name}: {:?}", s.report.smoothness);
+        assert!(!s.report.notes.iter().any(|n| n.contains("snaps")), "{name}: {:?}", s.report.notes);
+    }
+}
