@@ -9,7 +9,7 @@ import { bindKeys } from './playback/keyboard';
 import type { ColourMode } from './scene/colors';
 import { MorphView, type ViewData } from './scene/view';
 import { SolverClient, SolverError, isSolverError } from './solver/client';
-import { parseProblem, problemToJson, type Init, type Method, type Problem, type SolveOptions } from './solver/problem';
+import { parseProblem, problemToJson, type Init, type Method, type Problem, type SolveOptions, type StepEnergy } from './solver/problem';
 import type { PathResult, SolveReport } from './solver/protocol';
 import { download, readText } from './ui/files';
 import { barLengthDeviation } from './ui/bar-length';
@@ -261,6 +261,14 @@ function banner(text: string | null, kind: 'error' | 'info' = 'error'): void {
   if (text && kind === 'info') bannerTimer = setTimeout(() => (b.hidden = true), 5000);
 }
 
+/** Solve with step energy `e` (the select, the note's one-click switch). */
+function setEnergy(e: StepEnergy): void {
+  options = { ...options, energy: e };
+  ($('#energy') as HTMLSelectElement).value = e;
+  autosave();
+  void solveFull();
+}
+
 function setSolving(on: boolean): void {
   ($('#cancel') as HTMLButtonElement).disabled = !on;
   document.body.dataset.solving = String(on);
@@ -278,8 +286,7 @@ async function solveFull(): Promise<void> {
   const t0 = performance.now();
   try {
     // All keys equal (e.g. a fresh grid template): the morph stands still, and the linear
-    // blend (computed by the core) is that path. (The core's Newton does not stop early on
-    // a zero-energy path; see the report.)
+    // blend (computed by the core, no solve needed) is that path.
     const still = problem.keys.every((k) => k.every((v, n) => v[0] === problem.keys[0]![n]![0] && v[1] === problem.keys[0]![n]![1]));
     const r = still
       ? await client.baseline(problem, options, 'linear')
@@ -444,12 +451,33 @@ async function updateCompare(): Promise<void> {
       return;
     }
   }
-  const results = { solve: s.result, linear: baselines.results.get('linear')!, arap: baselines.results.get('arap')! };
+  const other = ($('#compare-other') as HTMLInputElement).checked ? await otherEnergyPath(s) : undefined;
+  if (shown !== s) return;
+  const results = { solve: s.result, linear: baselines.results.get('linear')!, arap: baselines.results.get('arap')!, other };
   compare.show({ quads: s.quads, source: s.source }, results, pb.frame, (r) => {
     const dev = barLength(r);
     return dev === null ? '' : ` · bar length within ${(100 * dev).toFixed(1)} %`;
   });
   document.body.dataset.compare = 'ready';
+}
+
+/** The shown path's problem solved under the other step energy (cached with the baselines). */
+async function otherEnergyPath(s: NonNullable<typeof shown>): Promise<PathResult | undefined> {
+  if (!baselines) return undefined;
+  const cached = baselines.results.get('other');
+  if (cached) return cached;
+  // A solve supersedes the one in flight: wait for the full solve, which redraws compare.
+  if (document.body.dataset.solving === 'true') return undefined;
+  const energy = (s.result.report.energy ?? 'paper') === 'paper' ? 'symmetric' : 'paper';
+  const steps = (s.result.nFrames - 1) / (s.problem.keys.length - 1);
+  try {
+    const r = await client.solve(s.problem, { ...options, steps, energy });
+    baselines?.results.set('other', r);
+    return r;
+  } catch (e) {
+    if (!isSolverError(e, 'superseded')) banner(`the ${energy} path failed: ${e instanceof Error ? e.message : String(e)}`);
+    return undefined;
+  }
 }
 
 // ---------------------------------------------------------------- modes, demos, controls
@@ -521,6 +549,7 @@ function syncControls(): void {
   steps.value = String(p.steps);
   ($('#method') as HTMLSelectElement).value = options.method;
   ($('#init') as HTMLSelectElement).value = options.init;
+  ($('#energy') as HTMLSelectElement).value = options.energy ?? 'paper';
   ($('#colour') as HTMLSelectElement).value = display.colour;
   ($('#wireframe') as HTMLInputElement).checked = display.wireframe;
   ($('#onion') as HTMLSelectElement).value = String(display.onionEvery);
@@ -588,6 +617,9 @@ function bindControls(): void {
     autosave();
     void solveFull();
   });
+  $('#energy').addEventListener('change', (e) => setEnergy((e.target as HTMLSelectElement).value === 'symmetric' ? 'symmetric' : 'paper'));
+  panel.onSwitchEnergy = () => setEnergy('symmetric');
+  $('#compare-other').addEventListener('change', () => void updateCompare());
   $('#steps').addEventListener('change', (e) => editProject((p) => (p.steps = Number((e.target as HTMLSelectElement).value))));
   const young = $('#young') as HTMLInputElement;
   young.addEventListener('change', () => {
@@ -622,6 +654,7 @@ function bindControls(): void {
       editor.history.push(editor.project);
       editor.load(M.fromProblem(p));
       demoId = null;
+      options = { ...options, energy: p.energy ?? 'paper' };
       syncControls();
       pendingFirstDraw = null;
       await solveFull();
@@ -633,7 +666,7 @@ function bindControls(): void {
   $('#save').addEventListener('click', () => {
     const p = M.toProblem(editor.project);
     if (M.isIncomplete(p)) return banner(`Not saved: ${p.message}`, 'info');
-    download(`${demoId ?? 'morph'}.problem.json`, JSON.stringify(problemToJson(p), null, 1));
+    download(`${demoId ?? 'morph'}.problem.json`, JSON.stringify(problemToJson({ ...p, energy: options.energy ?? 'paper' }), null, 1));
   });
   bindExports({
     view,
@@ -661,6 +694,7 @@ if (saved) {
   options = {
     method: (['newton', 'lbfgs', 'gradient'] as const).find((m) => m === saved.options.method) ?? 'newton',
     init: saved.options.init === 'arap' ? 'arap' : 'linear',
+    energy: saved.options.energy === 'symmetric' ? 'symmetric' : 'paper',
   };
   display = {
     colour: (['bands', 'checker', 'energy', 'image'] as const).find((c) => c === saved.display.colour) ?? 'bands',

@@ -18,7 +18,15 @@ export interface Problem {
   /** Steps per key segment. */
   steps: number;
   pins: number[];
+  /** The step energy (the file's `energy`): the paper's Eq. 8 when absent. */
+  energy?: StepEnergy;
 }
+
+/**
+ * `paper`: Eq. 8, uᵀKₑ(Xⁱ⁻¹)u. `symmetric`: ½[uᵀKₑ(Xⁱ⁻¹)u + uᵀKₑ(Xⁱ)u], beyond the paper:
+ * no snap at the end of a twist.
+ */
+export type StepEnergy = 'paper' | 'symmetric';
 
 export type Method = 'newton' | 'lbfgs' | 'gradient';
 export type Init = 'linear' | 'arap';
@@ -29,6 +37,8 @@ export interface SolveOptions {
   init: Init;
   /** Overrides `problem.steps` (e.g. fewer steps while dragging). */
   steps?: number;
+  /** Overrides `problem.energy` (e.g. the compare view's symmetric path). */
+  energy?: StepEnergy;
 }
 
 export const DEFAULT_MATERIAL: Material = { young: 1, poisson: 0.3 };
@@ -79,7 +89,11 @@ export function problemFromJson(raw: unknown): Problem {
   };
   const steps = Number.isInteger(o.steps) ? (o.steps as number) : 64;
   const pins = Array.isArray(o.pins) ? o.pins.filter((v): v is number => Number.isInteger(v)) : [];
-  return { quads: q, keys: k, material, steps, pins };
+  if (o.energy !== undefined && o.energy !== 'paper' && o.energy !== 'symmetric')
+    throw new ProblemFormatError(`"energy" must be "paper" or "symmetric", got ${JSON.stringify(o.energy)}`);
+  const problem: Problem = { quads: q, keys: k, material, steps, pins };
+  if (o.energy === 'symmetric') problem.energy = 'symmetric';
+  return problem;
 }
 
 /** The problem file object (ready for JSON.stringify). */
@@ -93,6 +107,7 @@ export function problemToJson(p: Problem): object {
     steps: p.steps,
   };
   if (p.pins.length) out.pins = p.pins;
+  if (p.energy && p.energy !== 'paper') out.energy = p.energy;
   return out;
 }
 
@@ -118,6 +133,7 @@ export function flatten(p: Problem, opts: SolveOptions): FlatProblem {
     method: opts.method,
     init: opts.init,
     pins: p.pins,
+    energy: opts.energy ?? p.energy ?? 'paper',
   });
   return { quads, keys, nKeys: p.keys.length, optionsJson };
 }
@@ -129,5 +145,6 @@ export function cloneProblem(p: Problem): Problem {
     material: { ...p.material },
     steps: p.steps,
     pins: [...p.pins],
+    ...(p.energy ? { energy: p.energy } : {}),
   };
 }

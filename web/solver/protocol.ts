@@ -49,6 +49,7 @@ export interface LevelReport {
   energy: number;
   gradient_norm: number;
   time_ms: number;
+  /** `converged`, `max-iterations`, `line-search-failed`, `no-unknowns` or `stationary`. */
   stop: string;
 }
 
@@ -57,9 +58,15 @@ export interface SolveReport {
   method: string;
   /** `linear`, `arap`, or `given` (a warm start that was used). */
   init: string;
+  /** The step energy minimised: `paper` or `symmetric` (absent from older cores). */
+  energy?: string;
   levels: LevelReport[];
   converged: boolean;
   total_ms: number;
+  /** Per key segment: largest ÷ median step (1 = even; a snap above 3). */
+  smoothness?: number[];
+  /** Per key segment: nodal path length ÷ key-to-key distance (a zig-zag above 3). */
+  detour?: number[];
   notes: string[];
 }
 
@@ -85,6 +92,8 @@ export interface PathResult {
   energyDensity: Float64Array;
   energy: number;
   worstAreaChange: number;
+  /** Per frame: the smallest element area ÷ its key-0 area (near-collapse below 0.1). */
+  minAreaRatio?: Float64Array;
   report: SolveReport;
   pathJson: string;
   /** Time spent in the core call, measured in the worker. */

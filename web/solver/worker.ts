@@ -45,6 +45,7 @@ function collect(r: core.MorphResult, kind: PathResult['kind'], workerMs: number
       energyDensity: r.energyDensity(),
       energy: r.energy,
       worstAreaChange: r.worstAreaChange,
+      minAreaRatio: r.minAreaRatio(),
       report: JSON.parse(r.report()) as SolveReport,
       pathJson: r.pathJson(),
       workerMs,
@@ -57,6 +58,7 @@ function collect(r: core.MorphResult, kind: PathResult['kind'], workerMs: number
 function sendResult(id: number, result: PathResult): void {
   const arrays = [result.frames, result.stepEnergy, result.areaChange, result.inverted, result.energyDensity];
   if (result.directors) arrays.push(result.directors);
+  if (result.minAreaRatio) arrays.push(result.minAreaRatio);
   const transfer = arrays.map((a) => a.buffer as ArrayBuffer);
   post({ type: 'result', id, ...result }, transfer);
 }

@@ -1,16 +1,25 @@
 // Compare: the physical path, the linear blend and ARAP side by side, in sync, each
-// labelled with its energy and worst area change. The baselines come from the core.
+// labelled with its energy and worst area change, and on request the physical path under
+// the other step energy (paper ↔ symmetric). The baselines come from the core.
 import type { SourceImage, ViewData, ViewStyle } from '../scene/view';
 import { MorphView } from '../scene/view';
 import { bounds, type Box } from '../scene/shape';
 import type { PathResult } from '../solver/protocol';
 import { fmt } from './plots';
 
-export const KINDS: [kind: 'solve' | 'linear' | 'arap', title: string][] = [
+export type CompareKind = 'solve' | 'linear' | 'arap' | 'other';
+
+export const KINDS: [kind: CompareKind, title: string][] = [
   ['solve', 'Physics: least strain energy'],
   ['linear', 'Linear blend of positions'],
   ['arap', 'ARAP interpolation'],
+  ['other', 'Physics, the other step energy'],
 ];
+
+/** The title of the physics views under step energy `energy`. */
+export function physicsTitle(energy: string | undefined): string {
+  return energy === 'symmetric' ? 'Physics: symmetric step energy (beyond the paper)' : 'Physics: least strain energy (the paper’s Eq. 8)';
+}
 
 export class CompareViews {
   private views: Map<string, MorphView> | null = null;
@@ -19,8 +28,16 @@ export class CompareViews {
 
   constructor(private readonly root: HTMLElement) {}
 
-  /** Show three paths of the same mesh (`base` carries the topology and key 0). */
-  show(base: Omit<ViewData, 'result'>, results: Record<'solve' | 'linear' | 'arap', PathResult>, frame: number, extra: (r: PathResult) => string): void {
+  /**
+   * Show the paths of the same mesh (`base` carries the topology and key 0): physics,
+   * linear, ARAP and, when given, `other` (the physical path under the other step energy).
+   */
+  show(
+    base: Omit<ViewData, 'result'>,
+    results: Record<'solve' | 'linear' | 'arap', PathResult> & { other?: PathResult },
+    frame: number,
+    extra: (r: PathResult) => string,
+  ): void {
     if (!this.views) {
       this.views = new Map();
       for (const host of this.root.querySelectorAll<HTMLElement>('.view-host')) {
@@ -31,10 +48,18 @@ export class CompareViews {
       }
     }
     let box: Box | undefined;
-    for (const [kind] of KINDS) box = bounds(results[kind].frames, box);
-    for (const [kind, title] of KINDS) {
+    for (const [kind] of KINDS) {
       const r = results[kind];
-      const v = this.views.get(kind)!;
+      if (r) box = bounds(r.frames, box);
+    }
+    this.root.dataset.kinds = results.other ? '4' : '3';
+    for (const [kind, fallback] of KINDS) {
+      const r = results[kind];
+      const fig = this.root.querySelector<HTMLElement>(`figure[data-kind=${kind}]`);
+      if (fig) fig.hidden = !r;
+      const v = this.views.get(kind);
+      if (!r || !v) continue;
+      const title = kind === 'solve' || kind === 'other' ? physicsTitle(r.report.energy) : fallback;
       v.setData({ ...base, result: r }, false);
       v.fit(box!);
       v.setFrame(frame);

@@ -28,6 +28,8 @@ export class Panel {
   private readonly report = $('#report') as HTMLTableElement;
   private readonly notes = $('#notes');
   private series: Series[] = [];
+  /** Called by the one-click switch shown beside a note that names the symmetric energy. */
+  onSwitchEnergy: (() => void) | null = null;
 
   setLadder(frames: number[], active: number, done: boolean): void {
     this.ladder.replaceChildren(
@@ -62,6 +64,8 @@ export class Panel {
       ['solve time', `${r.report.total_ms.toFixed(0)} ms`],
     ];
     if (lengthDev !== null) rows.push(['bar length kept within', `${(100 * lengthDev).toFixed(2)} %`]);
+    const least = smallestArea(r);
+    if (least) rows.push(['smallest element area', `${(100 * least.ratio).toFixed(1)} % of key A’s (frame ${least.frame + 1})`]);
     this.metrics.replaceChildren(
       ...rows.flatMap(([k, v]) => {
         const dt = document.createElement('dt');
@@ -72,13 +76,30 @@ export class Panel {
       }),
     );
     reportTable(this.report, r.report);
-    this.notes.replaceChildren(
-      ...r.report.notes.map((n) => {
-        const li = document.createElement('li');
-        li.textContent = n;
-        return li;
-      }),
-    );
+    const items = r.report.notes.map((n) => {
+      const li = document.createElement('li');
+      li.textContent = n;
+      if (r.report.energy === 'paper' && n.includes('(energy: symmetric)') && this.onSwitchEnergy) {
+        li.classList.add('warn');
+        const b = document.createElement('button');
+        b.type = 'button';
+        b.className = 'note-action';
+        b.dataset.action = 'switch-energy';
+        b.textContent = 'Switch to the symmetric energy';
+        const act = this.onSwitchEnergy;
+        b.addEventListener('click', () => act());
+        li.append(b);
+      }
+      return li;
+    });
+    if (least && least.ratio < COLLAPSE_RATIO) {
+      const li = document.createElement('li');
+      li.className = 'warn';
+      li.dataset.flag = 'near-collapse';
+      li.textContent = `near collapse: in frame ${least.frame + 1} an element keeps only ${(100 * least.ratio).toFixed(1)} % of its area in key A`;
+      items.push(li);
+    }
+    this.notes.replaceChildren(...items);
     this.series = [{ label: 'physics', values: r.stepEnergy, colour: '#1f5fbf' }];
     for (const b of baselines) if (b.kind === 'arap') this.series.push({ label: 'ARAP', values: b.stepEnergy, colour: '#f0a202' });
   }
@@ -86,6 +107,18 @@ export class Panel {
   drawPlot(frame: number): void {
     drawStepPlot(this.plot, this.series, frame - 1);
   }
+}
+
+/** Element area ÷ its key-0 area below which a frame is flagged as near-collapse (the core's `metrics::COLLAPSE_RATIO`). */
+export const COLLAPSE_RATIO = 0.1;
+
+/** The smallest element area ratio of a path and its (0-based) frame, if the core sent it. */
+export function smallestArea(r: PathResult): { ratio: number; frame: number } | null {
+  const m = r.minAreaRatio;
+  if (!m || m.length === 0) return null;
+  let frame = 0;
+  for (let f = 1; f < m.length; f++) if (m[f]! < m[frame]!) frame = f;
+  return { ratio: m[frame]!, frame };
 }
 
 export function drawLegend(r: PathResult | null): void {

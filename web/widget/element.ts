@@ -13,11 +13,12 @@ import {
   type PathResult,
   type ViewMode,
 } from './morph';
-import type { Init, Method, Problem } from '../solver/problem';
+import type { Init, Method, Problem, StepEnergy } from '../solver/problem';
 import type { MorphErrorInfo, ProblemInput } from './source';
 
 const METHODS: readonly Method[] = ['newton', 'lbfgs', 'gradient'];
 const INITS: readonly Init[] = ['linear', 'arap'];
+const ENERGIES: readonly StepEnergy[] = ['paper', 'symmetric'];
 const VIEWS: readonly ViewMode[] = ['physics', 'linear', 'arap', 'compare'];
 const COLOURS: readonly ColourScheme[] = ['texture', 'strain'];
 
@@ -35,6 +36,7 @@ export class ActualMorphElement extends HTMLElement {
     'method',
     'init',
     'steps',
+    'energy',
     'view',
     'colour',
     'color',
@@ -92,6 +94,7 @@ export class ActualMorphElement extends HTMLElement {
       method: this.method,
       init: this.init,
       steps: this.steps,
+      energy: this.energy,
       view: this.view,
       colour: this.colour,
       autoplay: this.autoplay,
@@ -188,6 +191,15 @@ export class ActualMorphElement extends HTMLElement {
   set steps(v: number | null) {
     if (v === null || v === undefined) this.removeAttribute('steps');
     else this.setAttribute('steps', String(Math.round(v)));
+  }
+  /** `paper` or `symmetric`; null = the problem's own `energy` (else `paper`). */
+  get energy(): StepEnergy | null {
+    const a = this.getAttribute('energy');
+    return a === null ? null : oneOf(a, ENERGIES, 'paper');
+  }
+  set energy(v: StepEnergy | null) {
+    if (v === null || v === undefined) this.removeAttribute('energy');
+    else this.setAttribute('energy', v);
   }
   get view(): ViewMode {
     return oneOf(this.getAttribute('view'), VIEWS, 'physics');

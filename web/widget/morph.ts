@@ -10,7 +10,7 @@ import type { ColourMode } from '../scene/colors';
 import { bounds, type Box } from '../scene/shape';
 import { MorphView } from '../scene/view';
 import { SolverClient, isSolverError } from '../solver/client';
-import type { Init, Method, Problem, SolveOptions } from '../solver/problem';
+import type { Init, Method, Problem, SolveOptions, StepEnergy } from '../solver/problem';
 import type { PathResult, ProgressInfo } from '../solver/protocol';
 import { MorphError, errorInfo, fetchProblem, toProblem, type MorphErrorInfo, type ProblemInput } from './source';
 import { adoptStyles } from './styles';
@@ -36,6 +36,8 @@ export interface MorphOptions {
   init?: Init;
   /** Steps per key segment (default: the problem's `steps`, else 64). */
   steps?: number | null;
+  /** Step energy, `paper` (Eq. 8) or `symmetric` (no snap on twists); default: the problem's `energy`, else `paper`. */
+  energy?: StepEnergy | null;
   /** Default `physics`. */
   view?: ViewMode;
   /** Default `texture`. */
@@ -119,6 +121,7 @@ const DEFAULTS: Required<Omit<MorphOptions, 'problem' | 'src'>> = {
   method: 'newton',
   init: 'linear',
   steps: null,
+  energy: null,
   view: 'physics',
   colour: 'texture',
   autoplay: false,
@@ -417,12 +420,13 @@ class MorphImpl implements Morph {
   }
 
   private signature(): string {
-    return JSON.stringify([this.problemId, this.opts.method, this.opts.init, this.opts.steps]);
+    return JSON.stringify([this.problemId, this.opts.method, this.opts.init, this.opts.steps, this.opts.energy]);
   }
 
   private solveOptions(): SolveOptions {
     const o: SolveOptions = { method: this.opts.method, init: this.opts.init };
     if (this.opts.steps !== null && this.opts.steps !== undefined) o.steps = this.opts.steps;
+    if (this.opts.energy === 'paper' || this.opts.energy === 'symmetric') o.energy = this.opts.energy;
     return o;
   }
 
@@ -596,7 +600,8 @@ class MorphImpl implements Morph {
     }
     if (o.colour !== before.colour || o.wireframe !== before.wireframe) this.applyStyle();
     if (o.controls !== before.controls) this.updateControls();
-    const needSolve = o.method !== before.method || o.init !== before.init || o.steps !== before.steps || o.view !== before.view;
+    const needSolve =
+      o.method !== before.method || o.init !== before.init || o.steps !== before.steps || o.energy !== before.energy || o.view !== before.view;
     if (needSolve && this.current && o.autoSolve) {
       const missing = this.cache.sig !== this.signature() || kindsOf(o.view).some((k) => !this.cache.paths[k]);
       if (missing) void this.solve().catch(() => {});

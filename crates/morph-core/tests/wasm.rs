@@ -77,6 +77,24 @@ fn bad_input_throws_a_named_error() {
 }
 
 #[wasm_bindgen_test]
+fn the_step_energy_option_and_the_swirl_metrics() {
+    use morph_core::wasm::solve_problem_text;
+    let swirl = include_str!("../../../cases/scale/swirl16.json");
+    let paper = solve_problem_text(swirl, r#"{"steps":16}"#, None, None).unwrap();
+    let sym = solve_problem_text(swirl, r#"{"steps":16,"energy":"symmetric"}"#, None, None).unwrap();
+    let report = |r: &morph_core::wasm::MorphResult| -> serde_json::Value { serde_json::from_str(&r.report()).unwrap() };
+    assert_eq!(report(&paper)["energy"], "paper");
+    assert_eq!(report(&sym)["energy"], "symmetric");
+    assert!(paper.smoothness().to_vec()[0] > 8.0 && sym.smoothness().to_vec()[0] < 1.2);
+    assert!(report(&paper)["notes"].to_string().contains("symmetric"));
+    assert_eq!(sym.min_area_ratio().length(), sym.n_frames());
+    // A bad energy is a named option error, and the instance keeps working.
+    let e = solve_problem_text(swirl, r#"{"energy":"elastic"}"#, None, None).err().unwrap();
+    assert_eq!(Reflect::get(&e, &JsValue::from_str("code")).unwrap().as_string().unwrap(), "bad-option");
+    assert!(solve_problem_text(swirl, r#"{"steps":4}"#, None, None).is_ok());
+}
+
+#[wasm_bindgen_test]
 fn warm_start_from_a_previous_result() {
     let (q, k, n) = arrays(BAR);
     let cold = solve(&q, &k, n, r#"{"steps":16}"#, None).unwrap();
