@@ -67,6 +67,8 @@ export interface SolveReport {
   smoothness?: number[];
   /** Per key segment: nodal path length ÷ key-to-key distance (a zig-zag above 3). */
   detour?: number[];
+  /** The smallest element area ÷ its key-0 area over the path (near-collapse below 0.1). */
+  smallest_area_ratio?: number;
   notes: string[];
 }
 

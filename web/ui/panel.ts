@@ -65,7 +65,7 @@ export class Panel {
     ];
     if (lengthDev !== null) rows.push(['bar length kept within', `${(100 * lengthDev).toFixed(2)} %`]);
     const least = smallestArea(r);
-    if (least) rows.push(['smallest element area', `${(100 * least.ratio).toFixed(1)} % of key A’s (frame ${least.frame + 1})`]);
+    if (least) rows.push(['smallest element area', `${(100 * least.ratio).toFixed(1)} % of key A’s (frame ${least.frame})`]);
     this.metrics.replaceChildren(
       ...rows.flatMap(([k, v]) => {
         const dt = document.createElement('dt');
@@ -79,6 +79,11 @@ export class Panel {
     const items = r.report.notes.map((n) => {
       const li = document.createElement('li');
       li.textContent = n;
+      // The core's near-collapse note (an element under 10 % of its key-A area).
+      if (n.startsWith('near collapse')) {
+        li.classList.add('warn');
+        li.dataset.flag = 'near-collapse';
+      }
       if (r.report.energy === 'paper' && n.includes('(energy: symmetric)') && this.onSwitchEnergy) {
         li.classList.add('warn');
         const b = document.createElement('button');
@@ -92,13 +97,6 @@ export class Panel {
       }
       return li;
     });
-    if (least && least.ratio < COLLAPSE_RATIO) {
-      const li = document.createElement('li');
-      li.className = 'warn';
-      li.dataset.flag = 'near-collapse';
-      li.textContent = `near collapse: in frame ${least.frame + 1} an element keeps only ${(100 * least.ratio).toFixed(1)} % of its area in key A`;
-      items.push(li);
-    }
     this.notes.replaceChildren(...items);
     this.series = [{ label: 'physics', values: r.stepEnergy, colour: '#1f5fbf' }];
     for (const b of baselines) if (b.kind === 'arap') this.series.push({ label: 'ARAP', values: b.stepEnergy, colour: '#f0a202' });
@@ -108,9 +106,6 @@ export class Panel {
     drawStepPlot(this.plot, this.series, frame - 1);
   }
 }
-
-/** Element area ÷ its key-0 area below which a frame is flagged as near-collapse (the core's `metrics::COLLAPSE_RATIO`). */
-export const COLLAPSE_RATIO = 0.1;
 
 /** The smallest element area ratio of a path and its (0-based) frame, if the core sent it. */
 export function smallestArea(r: PathResult): { ratio: number; frame: number } | null {

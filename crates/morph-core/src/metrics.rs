@@ -21,15 +21,17 @@ pub struct Metrics {
     pub n_quads: usize,
     /// Uⁱ for each step i = 1..n_frames−1.
     pub step_energy: Vec<f64>,
-    /// Area (a shell's mid-surface area) of each element in each frame relative to key 0,
-    /// minus 1 (0 = unchanged).
+    /// Area (a shell's mid-surface area) of each element in each frame relative to the
+    /// blend of its areas in the segment's two keys, (1 − t)·aₖ + t·aₖ₊₁, minus 1: 0 at
+    /// every key and for a body that only moves, so a target key that is larger or smaller
+    /// does not dominate it.
     pub area_change: Vec<f64>,
     /// 1 where an element has det J ≤ 0 at a Gauss point in that frame (inverted or
     /// collapsed), else 0.
     pub inverted: Vec<u8>,
     /// Uₑⁱ / area of e in Xⁱ⁻¹ for each step and element (∞ where undefined).
     pub energy_density: Vec<f64>,
-    /// Largest |area_change| over all frames and elements.
+    /// Largest |area_change| over all frames and elements (against the keys' blend).
     pub worst_area_change: f64,
     /// Number of (frame, element) pairs that are inverted.
     pub inverted_count: usize,
@@ -43,6 +45,39 @@ pub struct Metrics {
     pub smoothness: Vec<f64>,
     /// Per key segment: [`detour`].
     pub detour: Vec<f64>,
+}
+
+/// The smallest element area ÷ that element's key-0 area over all frames of `path`, and
+/// the (frame, element) where it occurs (det J and area of a collapsed element are ≤ 0).
+pub fn smallest_area_ratio(mesh: &Mesh, path: &Path) -> (f64, usize, usize) {
+    let mut e = vec![0.0; mesh.kind.element_dofs()];
+    let mut size = |x: &[f64], q: usize| {
+        mesh.gather(x, q, &mut e);
+        area_of(mesh.kind, &e)
+    };
+    let source: Vec<f64> = (0..mesh.quads.len()).map(|q| size(path.frame(0), q)).collect();
+    let mut least = (f64::INFINITY, 0, 0);
+    for f in 0..path.n_frames {
+        for (q, &a0) in source.iter().enumerate() {
+            let r = size(path.frame(f), q) / a0;
+            if r < least.0 {
+                least = (r, f, q);
+            }
+        }
+    }
+    least
+}
+
+/// The report's note when an element of the path falls below [`COLLAPSE_RATIO`] of its
+/// key-0 area; frames and quads numbered from 0, as the app's scrubber shows frames.
+pub fn collapse_note((ratio, frame, quad): (f64, usize, usize), n_frames: usize) -> Option<String> {
+    (ratio < COLLAPSE_RATIO).then(|| {
+        format!(
+            "near collapse: in frame {frame} (of 0–{}) quad {quad} (0-based) keeps only {:.1} % of its area in key A",
+            n_frames - 1,
+            100.0 * ratio.max(0.0)
+        )
+    })
 }
 
 /// Per step i = 1..n_frames−1: the largest nodal displacement |Xₐⁱ − Xₐⁱ⁻¹| (positions only).
@@ -153,16 +188,32 @@ pub fn compute(problem: &Problem, step: StepEnergy, path: &Path) -> Metrics {
         area_of(mesh.kind, e)
     };
     let source: Vec<f64> = (0..nq).map(|q| size(path.frame(0), q, &mut e)).collect();
+    let n_keys = problem.keys.len();
+    let steps = (path.n_frames - 1) / (n_keys - 1).max(1);
+    let key_areas: Vec<Vec<f64>> =
+        (0..n_keys).map(|k| (0..nq).map(|q| size(path.frame(k * steps), q, &mut e)).collect()).collect();
     let mut area_change = Vec::with_capacity(nq * path.n_frames);
     let mut inverted = Vec::with_capacity(nq * path.n_frames);
     let mut min_area_ratio = Vec::with_capacity(path.n_frames);
     let mut smallest_area_ratio = (f64::INFINITY, 0, 0);
     for fr in 0..path.n_frames {
         let x = path.frame(fr);
+        let (k, t) = match steps {
+            0 => (0, 0.0),
+            _ => (
+                (fr / steps).min(n_keys.saturating_sub(2)),
+                (fr - (fr / steps).min(n_keys.saturating_sub(2)) * steps) as f64 / steps as f64,
+            ),
+        };
         let mut least = f64::INFINITY;
         for (q, &a0) in source.iter().enumerate() {
-            let ratio = size(x, q, &mut e) / a0;
-            area_change.push(ratio - 1.0);
+            let a = size(x, q, &mut e);
+            let blend = match key_areas.get(k + 1) {
+                Some(next) => (1.0 - t) * key_areas[k][q] + t * next[q],
+                None => key_areas[k][q],
+            };
+            area_change.push(a / blend - 1.0);
+            let ratio = a / a0;
             if ratio < least {
                 least = ratio;
                 if ratio < smallest_area_ratio.0 {

@@ -593,6 +593,8 @@ fn solve_in_units(
     if step == StepEnergy::Paper {
         notes.extend(crate::metrics::paper_notes(&smoothness, &detour));
     }
+    let smallest_area_ratio = crate::metrics::smallest_area_ratio(mesh, &path);
+    notes.extend(crate::metrics::collapse_note(smallest_area_ratio, path.n_frames));
     let report = SolveReport {
         method: opts.method,
         init,
@@ -602,6 +604,7 @@ fn solve_in_units(
         total_ms: now_ms() - t0,
         smoothness,
         detour,
+        smallest_area_ratio: smallest_area_ratio.0,
         notes,
     };
     Ok(Solution { energy: step_energy.iter().sum(), step_energy, path, report })
@@ -740,6 +743,8 @@ pub fn baseline(problem: &Problem, which: Init, steps: Option<usize>) -> Result<
     let energy = step_energy.iter().sum();
     let smoothness = crate::metrics::smoothness(&problem.mesh, &path, problem.keys.len());
     let detour = crate::metrics::detour(&problem.mesh, &path, problem.keys.len());
+    let smallest = crate::metrics::smallest_area_ratio(&problem.mesh, &path);
+    notes.extend(crate::metrics::collapse_note(smallest, path.n_frames));
     let report = SolveReport {
         method: Method::Newton,
         init: which,
@@ -749,6 +754,7 @@ pub fn baseline(problem: &Problem, which: Init, steps: Option<usize>) -> Result<
         total_ms: now_ms() - t0,
         smoothness,
         detour,
+        smallest_area_ratio: smallest.0,
         notes,
     };
     Ok(Solution { path, energy, step_energy, report })

@@ -352,3 +352,22 @@ fn units_do_not_change_the_solve() {
         assert!(worst < 1e-9, "{what}: path differs by {worst}");
     }
 }
+
+#[test]
+fn near_collapse_is_reported_and_area_change_is_against_the_keys_blend() {
+    // The linear blend of a half turn passes through a point: flagged.
+    let p = bar_rot180();
+    let lin = baseline(&p, Init::Linear, Some(16)).unwrap();
+    assert!(lin.report.smallest_area_ratio < 0.1, "{}", lin.report.smallest_area_ratio);
+    assert!(lin.report.notes.iter().any(|n| n.starts_with("near collapse: in frame 8 ")), "{:?}", lin.report.notes);
+    let opt = solve_with(&p, Method::Newton, Init::Arap, 16);
+    assert!(opt.report.smallest_area_ratio > 0.9 && !opt.report.notes.iter().any(|n| n.contains("collapse")));
+    // A uniform growth by 2: every frame's areas follow the blend of the keys' areas, so
+    // the linear blend's area change is small (it would be 300 % against key A).
+    let mut g = load_case("bar-arch");
+    g.keys[1] = g.keys[0].iter().map(|c| 2.0 * c).collect();
+    let m = metrics::compute(&g, StepEnergy::Paper, &baseline(&g, Init::Linear, Some(8)).unwrap().path);
+    assert!(m.worst_area_change < 0.15, "{}", m.worst_area_change);
+    assert!((m.area_change[8 * m.n_quads] - 0.0).abs() < 1e-12, "zero at the target key");
+    assert!((m.min_area_ratio[8] - 4.0).abs() < 1e-9, "against key A: 4× the area at the end");
+}

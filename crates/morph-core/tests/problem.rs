@@ -763,6 +763,7 @@ fn sample_solution(n_frames: usize) -> Solution {
             energy: morph_core::energy::StepEnergy::Symmetric,
             smoothness: vec![1.25],
             detour: vec![1.5],
+            smallest_area_ratio: 0.75,
             levels: vec![LevelReport {
                 steps: n_frames - 1,
                 frames: n_frames,

@@ -82,7 +82,8 @@ fn the_step_energy_option_and_the_swirl_metrics() {
     let swirl = include_str!("../../../cases/scale/swirl16.json");
     let paper = solve_problem_text(swirl, r#"{"steps":16}"#, None, None).unwrap();
     let sym = solve_problem_text(swirl, r#"{"steps":16,"energy":"symmetric"}"#, None, None).unwrap();
-    let report = |r: &morph_core::wasm::MorphResult| -> serde_json::Value { serde_json::from_str(&r.report()).unwrap() };
+    let report =
+        |r: &morph_core::wasm::MorphResult| -> serde_json::Value { serde_json::from_str(&r.report()).unwrap() };
     assert_eq!(report(&paper)["energy"], "paper");
     assert_eq!(report(&sym)["energy"], "symmetric");
     assert!(paper.smoothness().to_vec()[0] > 8.0 && sym.smoothness().to_vec()[0] < 1.2);

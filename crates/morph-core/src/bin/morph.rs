@@ -91,6 +91,12 @@ fn run(args: &Args) -> Result<(), String> {
                 l.steps, l.iterations, l.energy, l.gradient_norm, l.time_ms, l.stop
             );
         }
+        let ratios: Vec<String> = solution.report.smoothness.iter().map(|r| format!("{r:.2}")).collect();
+        eprintln!(
+            "largest ÷ median step per segment: {}; smallest element area: {:.1} % of key A's",
+            ratios.join(", "),
+            100.0 * solution.report.smallest_area_ratio
+        );
         for n in &solution.report.notes {
             eprintln!("note: {n}");
         }

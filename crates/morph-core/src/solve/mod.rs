@@ -111,6 +111,9 @@ pub struct SolveReport {
     /// Per key segment: the nodes' path length ÷ their key-to-key distance (1 for
     /// straight motion; see [`crate::metrics::detour`]).
     pub detour: Vec<f64>,
+    /// The smallest element area ÷ that element's area in key 0 over the whole path
+    /// (below [`crate::metrics::COLLAPSE_RATIO`] the notes flag a near-collapse).
+    pub smallest_area_ratio: f64,
     /// Free-text notes (e.g. a fallback that was taken).
     pub notes: Vec<String>,
 }
