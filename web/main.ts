@@ -1,5 +1,6 @@
 // Actual Morph, the page: demos, the solved path drawn and played back, compare, editor.
 import './styles.css';
+import './ui/ui.css';
 import { DEMOS, demo } from './demos/index';
 import { DetailController } from './detail/index';
 import { Editor, type ChangeMode } from './editor/editor';
@@ -16,6 +17,7 @@ import { barLengthDeviation } from './ui/bar-length';
 import { CompareViews } from './ui/compare';
 import { demoButtons } from './ui/demo-buttons';
 import { bindExports } from './ui/exports';
+import { Banner, SolveHud } from './ui/hud';
 import { $, Panel, drawLegend, ladderFrames } from './ui/panel';
 import { fmt } from './ui/plots';
 import * as store from './ui/storage';
@@ -232,8 +234,9 @@ function showError(message: string, code: string, where: { quad?: number; node?:
   if (code === 'incomplete') {
     // A normal step while picking point pairs, not a failure: the panes say what is next.
     panel.setStatus(message, 'info');
+    if (shown) $('#view-label').textContent = 'The last solved path: finish your mesh in the editor to solve it';
     editor.setError(null);
-    banner(null);
+    bannerBox.clear('solve');
     return;
   }
   // The core numbers from 0; the editor labels points from 1.
@@ -241,30 +244,35 @@ function showError(message: string, code: string, where: { quad?: number; node?:
   const text = `${message}${hint}`;
   panel.setStatus(text, 'error');
   editor.setError({ message: text, ...where });
-  banner(shown ? `${text} — showing the last good path.` : text, 'error');
+  banner(shown ? `${text} — showing the last good path.` : text, 'error', 'solve');
 }
 
 function clearError(): void {
   debug.error = null;
   delete document.body.dataset.error;
   editor.setError(null);
-  banner(null);
+  bannerBox.clear('solve');
 }
 
-let bannerTimer: ReturnType<typeof setTimeout> | null = null;
-function banner(text: string | null, kind: 'error' | 'info' = 'error'): void {
-  const b = $('#banner');
-  if (bannerTimer) clearTimeout(bannerTimer);
-  b.hidden = !text;
-  b.textContent = text ?? '';
-  b.dataset.kind = kind;
-  if (text && kind === 'info') bannerTimer = setTimeout(() => (b.hidden = true), 5000);
+const bannerBox = new Banner($('#banner'));
+function banner(text: string | null, kind: 'error' | 'info' = 'error', tag = ''): void {
+  bannerBox.show(text, kind, tag);
 }
 
 function setSolving(on: boolean): void {
   ($('#cancel') as HTMLButtonElement).disabled = !on;
   document.body.dataset.solving = String(on);
+  if (!on) hud.stop();
 }
+
+function cancelSolve(): void {
+  fullGen++;
+  client.cancel();
+  setSolving(false);
+  panel.setStatus('cancelled — the last good path stays on screen', 'info');
+  panel.setLadder([], 0, false);
+}
+const hud = new SolveHud($('#hud'), cancelSolve);
 
 async function solveFull(): Promise<void> {
   const problem = currentProblem();
@@ -275,6 +283,7 @@ async function solveFull(): Promise<void> {
   panel.setLadder(options.init === 'arap' ? [frames[frames.length - 1]!] : frames, 0, false);
   panel.setStatus(`solving (${options.method})…`, 'solving');
   setSolving(true);
+  hud.start(`Solving the least-energy path (${options.method})`, frames);
   const t0 = performance.now();
   try {
     // All keys equal (e.g. a fresh grid template): the morph stands still, and the linear
@@ -284,7 +293,10 @@ async function solveFull(): Promise<void> {
     const r = still
       ? await client.baseline(problem, options, 'linear')
       : await client.solve(problem, options, (p) => {
-          if (gen === fullGen) panel.progress(p, frames);
+          if (gen === fullGen) {
+            panel.progress(p, frames);
+            hud.progress(p, frames);
+          }
         });
     if (gen !== fullGen) return;
     if (still) r.report.notes.push('all keys are equal, so the morph stands still: drag points on the target pane');
@@ -602,13 +614,7 @@ function bindControls(): void {
   nu.addEventListener('input', () => ($('#poisson-out').textContent = Number(nu.value).toFixed(2)));
   nu.addEventListener('change', () => editProject((p) => (p.material.poisson = Math.max(-0.95, Math.min(0.49, Number(nu.value))))));
   $('#solve').addEventListener('click', () => void solveFull());
-  $('#cancel').addEventListener('click', () => {
-    fullGen++;
-    client.cancel();
-    setSolving(false);
-    panel.setStatus('cancelled — the last good path stays on screen', 'info');
-    panel.setLadder([], 0, false);
-  });
+  $('#cancel').addEventListener('click', cancelSolve);
   // Files.
   const open = $('#open-file') as HTMLInputElement;
   $('#open').addEventListener('click', () => open.click());

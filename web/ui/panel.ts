@@ -1,6 +1,7 @@
 // The side panel: ladder progress, status, metrics, plots, legend.
 import type { PathResult, ProgressInfo } from '../solver/protocol';
 import { HeatScale, heatCss } from '../scene/colors';
+import { renderLadder } from './hud';
 import { drawStepPlot, fmt, reportTable, type Series } from './plots';
 
 export function $(sel: string): HTMLElement {
@@ -30,16 +31,7 @@ export class Panel {
   private series: Series[] = [];
 
   setLadder(frames: number[], active: number, done: boolean): void {
-    this.ladder.replaceChildren(
-      ...frames.map((f, i) => {
-        const s = document.createElement('span');
-        s.textContent = String(f);
-        s.title = `level ${i + 1}: ${f} frames`;
-        if (done || i < active) s.className = 'done';
-        else if (i === active) s.className = 'active';
-        return s;
-      }),
-    );
+    renderLadder(this.ladder, frames, active, done);
   }
 
   setStatus(text: string, state: 'loading' | 'solving' | 'ready' | 'error' | 'info'): void {
