@@ -1,7 +1,8 @@
 // The newcomer and the teacher (issue 14): feedback over the view, files that are refused
 // without harm, editor hints, small screens, onboarding, accessibility, reload.
+import { readFileSync } from 'node:fs';
 import { expect, test, type Page } from '@playwright/test';
-import { ARTIFACTS, openApp } from './helpers';
+import { ARTIFACTS, openApp, solved } from './helpers';
 
 const SIZES = [
   [1280, 800],
@@ -47,3 +48,68 @@ for (const [w, h] of SIZES) {
     await expect(card).toBeHidden();
   });
 }
+
+const BAR = JSON.parse(readFileSync(new URL('../web/demos/bar-arch.json', import.meta.url), 'utf8')) as {
+  quads: number[][];
+  keys: number[][][];
+};
+
+function file(name: string, o: unknown) {
+  return { name, mimeType: 'application/json', buffer: Buffer.from(JSON.stringify(o)) };
+}
+
+test('a refused problem file leaves the project and the autosave untouched and shows the core’s (the CLI’s) message', async ({ page }) => {
+  await openApp(page);
+  const project = () => page.evaluate(() => JSON.stringify(window.__morph.editor()));
+  const autosave = () => page.evaluate(() => localStorage.getItem('actual-morph/autosave/v1'));
+  const [p0, a0, solves0] = [await project(), await autosave(), await page.evaluate(() => window.__morph.solves)];
+  expect(a0).not.toBeNull();
+  const banner = page.locator('#banner');
+  // The issue's two files; the messages are the `morph` CLI's (target/…/morph linear FILE).
+  const half = { format: 'actual-morph/problem', version: 1, quads: [[0, 1, 2, 3]], keys: [[[0, 0], [1, 0], [1, 1], [0, 1]], [[0, 0], [1, 0], [1, 1]]] };
+  await page.setInputFiles('#open-file', file('half.json', half));
+  await expect(banner).toContainText('Cannot open “half.json”: key 1 has 3 nodes, key 0 has 4');
+  await expect(banner).toContainText('Your project is unchanged');
+  const bar21 = { format: 'actual-morph/problem', version: 1, ...BAR, keys: [BAR.keys[0], BAR.keys[1]!.slice(0, 21)] };
+  await page.setInputFiles('#open-file', file('bar21.json', bar21));
+  await expect(banner).toContainText('key 1 has 21 nodes, key 0 has 24');
+  for (const [w, h] of SIZES) {
+    await page.setViewportSize({ width: w, height: h });
+    await page.screenshot({ path: `${ARTIFACTS}/ux/file-refused-${w}.png` });
+  }
+  await page.setViewportSize({ width: 1280, height: 800 });
+  expect(await project()).toBe(p0);
+  expect(await autosave()).toBe(a0);
+  expect(await page.evaluate(() => window.__morph.solves)).toBe(solves0);
+  // Closed by its button.
+  await banner.locator('.banner-close').click();
+  await expect(banner).toBeHidden();
+  // A geometric error is the core's too, numbered as in the file.
+  const cw = { format: 'actual-morph/problem', version: 1, ...BAR, quads: BAR.quads.map((q, i) => (i === 12 ? [...q].reverse() : q)) };
+  await page.setInputFiles('#open-file', file('cw.json', cw));
+  await expect(banner).toContainText('quad 12 of key 0 is clockwise');
+  expect(await project()).toBe(p0);
+  // A good file opens, and the banner about the bad one clears.
+  await page.setInputFiles('#open-file', file('bar.json', { format: 'actual-morph/problem', version: 1, ...BAR }));
+  await expect(banner).toBeHidden();
+  await solved(page, solves0 + 1);
+});
+
+test('outline files: a picture or a non-XML file gets a clean one-line message in the detail row', async ({ page }) => {
+  await openApp(page);
+  const status = page.locator('#detail-status');
+  await page.setInputFiles('#detail-outline-0', { name: 'photo.png', mimeType: 'image/png', buffer: Buffer.from([0x89, 0x50, 0x4e, 0x47, 0, 0]) });
+  await expect(status).toContainText('photo.png is a picture, not an SVG outline');
+  await page.setInputFiles('#detail-outline-0', { name: 'notes.svg', mimeType: 'image/svg+xml', buffer: Buffer.from('just some words') });
+  await expect(status).toContainText('not an SVG file');
+  await page.setInputFiles('#detail-outline-0', { name: 'cut.svg', mimeType: 'image/svg+xml', buffer: Buffer.from('<svg xmlns="http://www.w3.org/2000/svg"><path d="M0 0"</svg>') });
+  await expect(status).toContainText(/not a well-formed SVG \(XML\) file: error on line 1 at column \d+/);
+  await expect(status).not.toContainText('This page contains');
+  await expect(status).not.toContainText('Below is');
+  // The row's message is laid out as text, not a one-word column.
+  const info = page.locator('.detail-key').first().locator('.detail-info.bad');
+  const box = (await info.boundingBox())!;
+  expect(box.width).toBeGreaterThan(150);
+  await info.scrollIntoViewIfNeeded();
+  await page.screenshot({ path: `${ARTIFACTS}/ux/outline-refused-1280.png` });
+});

@@ -10,13 +10,14 @@ import { bindKeys } from './playback/keyboard';
 import type { ColourMode } from './scene/colors';
 import { MorphView, type ViewData } from './scene/view';
 import { SolverClient, SolverError, isSolverError } from './solver/client';
-import { parseProblem, problemToJson, type Init, type Method, type Problem, type SolveOptions } from './solver/problem';
+import { problemToJson, type Init, type Method, type Problem, type SolveOptions } from './solver/problem';
 import type { PathResult, SolveReport } from './solver/protocol';
 import { download, readText } from './ui/files';
 import { barLengthDeviation } from './ui/bar-length';
 import { CompareViews } from './ui/compare';
 import { demoButtons } from './ui/demo-buttons';
 import { bindExports } from './ui/exports';
+import { readProblemFile } from './ui/problem-file';
 import { Banner, SolveHud } from './ui/hud';
 import { $, Panel, drawLegend, ladderFrames } from './ui/panel';
 import { fmt } from './ui/plots';
@@ -109,7 +110,7 @@ const mainHost = $('#morph-view');
 const view = new MorphView(mainHost);
 /** Detailed outlines and images per key, drawn over the morph (web/detail/). */
 const detail = new DetailController(view, $('#detail'));
-detail.onError = (m) => banner(m);
+detail.onError = (m) => (m ? banner(m, 'error', 'detail') : bannerBox.clear('detail'));
 detail.seek = (f) => {
   pb.pause();
   pb.seek(f);
@@ -622,19 +623,22 @@ function bindControls(): void {
     const f = open.files?.[0];
     open.value = '';
     if (!f) return;
+    let p: Problem;
     try {
-      const p = parseProblem(await readText(f));
-      void detail.loadDemo(null, p);
-      editor.history.push(editor.project);
-      editor.load(M.fromProblem(p));
-      demoId = null;
-      syncControls();
-      pendingFirstDraw = null;
-      await solveFull();
-      autosave();
+      p = await readProblemFile(client, await readText(f));
     } catch (e) {
-      banner(`Cannot open “${f.name}”: ${e instanceof Error ? e.message : String(e)}`);
+      banner(`Cannot open “${f.name}”: ${e instanceof Error ? e.message : String(e)}. Your project is unchanged.`, 'error', 'file');
+      return;
     }
+    bannerBox.clear('file');
+    void detail.loadDemo(null, p);
+    editor.history.push(editor.project);
+    editor.load(M.fromProblem(p));
+    demoId = null;
+    syncControls();
+    pendingFirstDraw = null;
+    autosave();
+    await solveFull();
   });
   $('#save').addEventListener('click', () => {
     const p = M.toProblem(editor.project);

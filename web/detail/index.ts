@@ -95,8 +95,8 @@ export class DetailController {
   readonly debug: DetailDebug;
   /** Show frame f (pauses playback); set by the page. */
   seek: ((f: number) => void) | null = null;
-  /** Errors worth a banner (import and build failures). */
-  onError: ((message: string) => void) | null = null;
+  /** Errors worth a banner (import and build failures); null once a build succeeds. */
+  onError: ((message: string | null) => void) | null = null;
 
   constructor(
     private readonly view: MorphView,
@@ -291,6 +291,15 @@ export class DetailController {
   }
 
   async importOutline(k: number, file: File): Promise<void> {
+    if (file.type.startsWith('image/') && file.type !== 'image/svg+xml') {
+      const msg = `${file.name} is a picture, not an SVG outline: use “Image…” for pictures`;
+      this.slots[k]!.error = msg;
+      this.debug.error = { code: 'malformed-svg', message: msg, key: k };
+      this.setStatus(`Key ${keyName(k)}: ${msg}`, 'error');
+      this.onError?.(`Key ${keyName(k)} outline: ${msg}`);
+      this.renderKeys();
+      return;
+    }
     const c = await this.loadCore();
     const text = await file.text();
     // A user's outline replaces the demo's painted pictures (they belong to the demo's outlines).
@@ -412,6 +421,7 @@ export class DetailController {
       this.debug.buildMs.push(ms);
       this.debug.error = null;
       for (const s of this.slots) s.error = null;
+      this.onError?.(null);
       this.setDetail(d);
       // Fit the view to the mesh path and the outlines.
       const all = placed.map((o) => ringsBox(o.rings)).reduce((a, b) => ({ minX: Math.min(a.minX, b.minX), minY: Math.min(a.minY, b.minY), maxX: Math.max(a.maxX, b.maxX), maxY: Math.max(a.maxY, b.maxY) }));

@@ -99,11 +99,15 @@ function hidden(el: Element): boolean {
  * `malformed-svg-path` (with the element and position), `empty-outline`, and the core's.
  */
 export function parseSvgOutline(c: Core, text: string, tolerance = 0.004): SvgOutline {
+  if (!text.replace(/^\uFEFF/, '').trimStart().startsWith('<')) {
+    throw new DetailError('not an SVG file: an SVG outline is XML text starting with “<” (pictures go to “Image…”)', 'malformed-svg');
+  }
   const doc = new DOMParser().parseFromString(text, 'image/svg+xml');
   const err = doc.getElementsByTagName('parsererror')[0];
   if (err) {
-    const line = (err.textContent ?? '').split('\n').map((s) => s.trim()).find((s) => /line|error/i.test(s)) ?? '';
-    throw new DetailError(`not a well-formed SVG (XML) file${line ? `: ${line}` : ''}`, 'malformed-svg');
+    // The browser's report wraps one line ("error on line 3 at column 7: …") in prose.
+    const at = /error on line \d+ at column \d+: [^\n]*?(?=Below is|$)/i.exec((err.textContent ?? '').replace(/\s+/g, ' '));
+    throw new DetailError(`not a well-formed SVG (XML) file${at ? `: ${at[0].trim()}` : ''}`, 'malformed-svg');
   }
   const root = doc.documentElement;
   if (root.localName !== 'svg' || root.namespaceURI !== SVG_NS) {
