@@ -113,3 +113,69 @@ test('outline files: a picture or a non-XML file gets a clean one-line message i
   await info.scrollIntoViewIfNeeded();
   await page.screenshot({ path: `${ARTIFACTS}/ux/outline-refused-1280.png` });
 });
+
+test('building a mesh: neutral next-step hints in the editor’s numbering, no red until a real error', async ({ page }) => {
+  await openApp(page);
+  await page.click('[data-mode=edit]');
+  await page.click('[data-act=new]');
+  const hint = page.locator('.editor-hint');
+  const red = page.locator('.callout:visible, #banner[data-kind=error]:visible, #status[data-state=error]');
+  await expect(hint).toHaveText('No points yet: click on the source pane to place point 1.');
+  const src = (await page.locator('.pane[data-side=source] svg').boundingBox())!;
+  const tgt = (await page.locator('.pane[data-side=target] svg').boundingBox())!;
+  const at = (b: typeof src, dx: number, dy: number) => [b.x + b.width / 2 + dx, b.y + b.height / 2 + dy] as const;
+  const square: [number, number][] = [[-50, 40], [50, 40], [50, -40], [-50, -40]];
+  for (const [dx, dy] of square) await page.mouse.click(...at(src, dx, dy));
+  await expect(hint).toHaveText('Point 1 is not placed in key B yet: click on that key’s pane to place it.');
+  for (const [dx, dy] of square) await page.mouse.click(...at(tgt, dx + 10, dy));
+  await expect(hint).toHaveText('4 points (1–4) in no quad yet: choose “Quad” and click four points to join them.');
+  await expect(red).toHaveCount(0);
+  await page.click('[data-tool=quad]');
+  const dot = (n: number) => page.locator(`.pane[data-side=source] [data-node="${n}"] .dot`);
+  await dot(0).click();
+  await dot(1).click();
+  await expect(hint).toHaveText('Quad: 2 of 4 points picked (1, 2); pick 2 more.');
+  await dot(2).click();
+  await dot(3).click();
+  await solved(page, 2);
+  await expect(hint).toBeHidden();
+  // Two more points: a state on the way to the next quad, not the core's "unused node" error.
+  await page.click('[data-tool=point]');
+  await page.mouse.click(...at(src, 110, 40));
+  await page.mouse.click(...at(src, 110, -40));
+  await page.mouse.click(...at(tgt, 120, 40));
+  await page.mouse.click(...at(tgt, 120, -40));
+  await expect(hint).toHaveText('2 points (5, 6) in no quad yet: place 2 more, then choose “Quad” and click four points to join them.');
+  await expect(red).toHaveCount(0);
+  await expect(page.locator('body')).toHaveAttribute('data-error', 'incomplete');
+  for (const [w, h] of SIZES.slice(0, 2)) {
+    await page.setViewportSize({ width: w, height: h });
+    await page.screenshot({ path: `${ARTIFACTS}/ux/editor-hint-${w}.png` });
+  }
+});
+
+test('a real mesh error is red, at the quad, in the editor’s numbering', async ({ page }) => {
+  await openApp(page);
+  await page.click('[data-mode=edit]');
+  const dot = (n: number) => page.locator(`.pane[data-side=target] [data-node="${n}"] .dot`);
+  const c = async (n: number) => {
+    const b = (await dot(n).boundingBox())!;
+    return [b.x + b.width / 2, b.y + b.height / 2] as const;
+  };
+  const [x, y] = await c(4);
+  const [x0, y0] = await c(0);
+  await page.mouse.move(x, y);
+  await page.mouse.down();
+  await page.mouse.move(x0 - 70, y0 + 50, { steps: 1 });
+  await page.mouse.up();
+  await expect(page.locator('body')).toHaveAttribute('data-error', /quad/);
+  const err = await page.evaluate(() => window.__morph.error!);
+  const callout = page.locator('.pane[data-side=target] .callout');
+  await expect(callout).toContainText(`The quad in red (quad ${err.quad! + 1} of key B)`);
+  await expect(page.locator('#banner')).toContainText(`quad ${err.quad! + 1} of key B`);
+  await expect(page.locator('.editor-hint')).toBeHidden();
+  await page.screenshot({ path: `${ARTIFACTS}/ux/editor-error-1280.png` });
+  await page.click('[data-act=undo]');
+  await expect(callout).toBeHidden();
+  await expect(page.locator('#banner')).toBeHidden();
+});

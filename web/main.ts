@@ -4,6 +4,7 @@ import './ui/ui.css';
 import { DEMOS, demo } from './demos/index';
 import { DetailController } from './detail/index';
 import { Editor, type ChangeMode } from './editor/editor';
+import { editorMessage } from './editor/messages';
 import * as M from './editor/model';
 import { Playback, type LoopMode } from './playback/clock';
 import { bindKeys } from './playback/keyboard';
@@ -240,9 +241,8 @@ function showError(message: string, code: string, where: { quad?: number; node?:
     bannerBox.clear('solve');
     return;
   }
-  // The core numbers from 0; the editor labels points from 1.
-  const hint = where.node !== undefined ? ` (point ${where.node + 1} in the editor)` : where.quad !== undefined ? ' (in red in the editor)' : '';
-  const text = `${message}${hint}`;
+  // In the editor's numbering (points from 1, keys by letter); the culprit is drawn in red.
+  const text = editorMessage({ code, message, ...where });
   panel.setStatus(text, 'error');
   editor.setError({ message: text, ...where });
   banner(shown ? `${text} — showing the last good path.` : text, 'error', 'solve');

@@ -6,6 +6,7 @@ import type { Vec2 } from '../solver/problem';
 import type { ErrorWhere } from '../solver/protocol';
 import type { Box } from '../scene/shape';
 import { History } from './history';
+import { quadPickHint } from './messages';
 import * as M from './model';
 import type { Project } from './model';
 
@@ -172,7 +173,10 @@ class Pane {
     this.svg.addEventListener('pointermove', (ev) => {
       if (!drag || ev.pointerId !== drag.id) return;
       const [px, py] = local(ev);
-      this.editor.dragTo(this.key, drag.node, this.toWorld(px, py));
+      // Kept inside the pane, so a point cannot be dragged out of sight.
+      const [w, h] = this.size;
+      const m = 6;
+      this.editor.dragTo(this.key, drag.node, this.toWorld(Math.max(m, Math.min(w - m, px)), Math.max(m, Math.min(h - m, py))));
     });
     const end = (ev: PointerEvent) => {
       if (!drag || ev.pointerId !== drag.id) return;
@@ -310,8 +314,15 @@ export class Editor {
   newKey: () => { at: number; shape: Vec2[] } | null = () => null;
   onMessage: (text: string) => void = () => {};
 
+  /** The next step while the mesh is being built (neutral; red is for real errors). */
+  private readonly hint: HTMLElement;
+
   constructor(readonly root: HTMLElement) {
     this.toolbar = root.querySelector<HTMLElement>('.editor-tools')!;
+    this.hint = document.createElement('p');
+    this.hint.className = 'editor-hint';
+    this.hint.setAttribute('role', 'status');
+    this.toolbar.after(this.hint);
     const panesHost = root.querySelector<HTMLElement>('.editor-panes')!;
     this.panes = [new Pane(this, 'source', panesHost, 0), new Pane(this, 'target', panesHost, 1)];
     this.bindToolbar();
@@ -466,6 +477,10 @@ export class Editor {
     const redo = this.toolbar.querySelector<HTMLButtonElement>('[data-act=redo]');
     if (undo) undo.disabled = !this.history.canUndo;
     if (redo) redo.disabled = !this.history.canRedo;
+    const next = M.toProblem(this.project);
+    const hint = (this.tool === 'quad' ? quadPickHint(this.quadPick) : null) ?? (M.isIncomplete(next) ? next.message : '');
+    this.hint.textContent = hint;
+    this.hint.hidden = !hint;
     const info = this.toolbar.querySelector<HTMLElement>('.editor-info');
     if (info) {
       info.textContent = `${M.nNodes(this.project)} points · ${this.project.quads.length} quads · ${this.project.keys.length} keys` +

@@ -51,13 +51,39 @@ export interface Incomplete {
   key?: number;
 }
 
+/** Point numbers as the editor shows them (1-based), runs shortened: "5–8, 11". */
+export function pointList(nodes: number[]): string {
+  const out: string[] = [];
+  for (let i = 0; i < nodes.length; ) {
+    let j = i;
+    while (j + 1 < nodes.length && nodes[j + 1] === nodes[j]! + 1) j++;
+    out.push(j > i + 1 ? `${nodes[i]! + 1}–${nodes[j]! + 1}` : j === i + 1 ? `${nodes[i]! + 1}, ${nodes[j]! + 1}` : String(nodes[i]! + 1));
+    i = j + 1;
+  }
+  return out.join(', ');
+}
+
+/**
+ * The project as a problem, or the next step while it is being built (a state, not an
+ * error: points to place in another key, points to join into a quad).
+ */
 export function toProblem(p: Project): Problem | Incomplete {
-  if (nNodes(p) === 0) return { message: 'No points yet: click on the source pane to add point 1.' };
+  if (nNodes(p) === 0) return { message: 'No points yet: click on the source pane to place point 1.' };
   for (let k = 0; k < p.keys.length; k++) {
     const n = p.keys[k]!.findIndex((v) => v === null);
-    if (n >= 0) return { message: `Point ${n + 1} is not placed in key ${keyName(k)} yet: click on that pane.`, node: n, key: k };
+    if (n >= 0) return { message: `Point ${n + 1} is not placed in key ${keyName(k)} yet: click on that key’s pane to place it.`, node: n, key: k };
   }
-  if (p.quads.length === 0) return { message: 'No quads yet: pick “Quad” and click four points.' };
+  const used = new Set(p.quads.flat());
+  const free = Array.from({ length: nNodes(p) }, (_, n) => n).filter((n) => !used.has(n));
+  if (free.length > 0) {
+    const what = `${free.length} ${free.length === 1 ? 'point' : 'points'} (${pointList(free)}) in no quad yet`;
+    const next =
+      free.length < 4
+        ? `place ${4 - free.length} more, then choose “Quad” and click four points to join them`
+        : 'choose “Quad” and click four points to join them';
+    return { message: `${what}: ${next}.`, node: free[0]! };
+  }
+  if (p.quads.length === 0) return { message: 'No quads yet: choose “Quad” and click four points.' };
   return {
     quads: p.quads.map((q) => [...q] as Quad),
     keys: p.keys.map((k) => k.map((v) => [v![0], v![1]] as Vec2)),
