@@ -179,3 +179,69 @@ test('a real mesh error is red, at the quad, in the editor’s numbering', async
   await expect(callout).toBeHidden();
   await expect(page.locator('#banner')).toBeHidden();
 });
+
+/** Controls that stick out of the viewport (the demo row scrolls inside itself). */
+async function outside(page: Page): Promise<string[]> {
+  return page.evaluate(() => {
+    const w = document.documentElement.clientWidth;
+    const out: string[] = [];
+    for (const e of document.querySelectorAll<HTMLElement>('header button, header summary, footer button, footer select, footer input, .editor-tools button, .editor-tools input, .pane-head button, .pane-head select')) {
+      if (e.closest('.demos') || !e.offsetParent) continue;
+      const r = e.getBoundingClientRect();
+      if (r.left < -0.5 || r.right > w + 0.5) out.push(`${e.id || e.textContent} ${Math.round(r.left)}–${Math.round(r.right)}`);
+    }
+    return out;
+  });
+}
+
+test('phone (390 px): no horizontal overflow in any mode, the panel is a drawer, the controls wrap', async ({ page }) => {
+  await page.setViewportSize({ width: 390, height: 844 });
+  await openApp(page);
+  const width = () => page.evaluate(() => [document.documentElement.scrollWidth, document.body.scrollWidth, window.innerWidth]);
+  expect(await width()).toEqual([390, 390, 390]);
+  expect(await outside(page)).toEqual([]);
+  await expect(page.locator('#panel')).toBeHidden();
+  await page.screenshot({ path: `${ARTIFACTS}/ux/phone-morph-390.png` });
+  await page.click('#panel-toggle');
+  await expect(page.locator('#panel')).toBeVisible();
+  await expect(page.locator('#panel-toggle')).toHaveAttribute('aria-expanded', 'true');
+  await expect(page.locator('#panel-close')).toBeFocused();
+  await page.waitForTimeout(300);
+  expect(await width()).toEqual([390, 390, 390]);
+  await page.screenshot({ path: `${ARTIFACTS}/ux/phone-drawer-390.png` });
+  await page.keyboard.press('Escape');
+  await expect(page.locator('#panel')).toBeHidden();
+  await expect(page.locator('#panel-toggle')).toBeFocused();
+  await page.click('[data-mode=compare]');
+  await expect(page.locator('body')).toHaveAttribute('data-compare', 'ready');
+  expect(await width()).toEqual([390, 390, 390]);
+  expect(await outside(page)).toEqual([]);
+  await page.screenshot({ path: `${ARTIFACTS}/ux/phone-compare-390.png` });
+  await page.click('[data-mode=edit]');
+  await page.waitForTimeout(200);
+  expect(await width()).toEqual([390, 390, 390]);
+  expect(await outside(page)).toEqual([]);
+  const pane = (await page.locator('.pane[data-side=target] svg').boundingBox())!;
+  expect(pane.height).toBeGreaterThan(120);
+  await page.screenshot({ path: `${ARTIFACTS}/ux/phone-edit-390.png` });
+});
+
+test('1024×640: the editor gets the width (panel in a drawer) and usable panes', async ({ page }) => {
+  await page.setViewportSize({ width: 1024, height: 640 });
+  await openApp(page);
+  await expect(page.locator('#panel')).toBeVisible();
+  await page.click('[data-mode=edit]');
+  await page.waitForTimeout(300);
+  await expect(page.locator('#panel')).toBeHidden();
+  expect(await outside(page)).toEqual([]);
+  const pane = (await page.locator('.pane[data-side=target] svg').boundingBox())!;
+  expect(pane.width).toBeGreaterThan(420);
+  expect(pane.height).toBeGreaterThan(220);
+  await page.screenshot({ path: `${ARTIFACTS}/ux/edit-1024.png` });
+  await page.click('#panel-toggle');
+  await expect(page.locator('#panel')).toBeVisible();
+  await page.waitForTimeout(300);
+  await page.screenshot({ path: `${ARTIFACTS}/ux/edit-drawer-1024.png` });
+  await page.click('[data-mode=morph]');
+  await expect(page.locator('#panel')).toBeVisible();
+});

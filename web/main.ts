@@ -13,6 +13,7 @@ import { MorphView, type ViewData } from './scene/view';
 import { SolverClient, SolverError, isSolverError } from './solver/client';
 import { problemToJson, type Init, type Method, type Problem, type SolveOptions } from './solver/problem';
 import type { PathResult, SolveReport } from './solver/protocol';
+import { bindDrawer } from './ui/drawer';
 import { download, readText } from './ui/files';
 import { barLengthDeviation } from './ui/bar-length';
 import { CompareViews } from './ui/compare';
@@ -576,6 +577,7 @@ function autosave(): void {
 }
 
 function bindControls(): void {
+  bindDrawer();
   demoButtons($('.demos'), DEMOS, (d) => loadDemo(d.id));
   for (const b of document.querySelectorAll<HTMLButtonElement>('[data-mode]')) b.addEventListener('click', () => setMode(b.dataset.mode as Mode));
   $('#play').addEventListener('click', () => pb.toggle());
