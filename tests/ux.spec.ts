@@ -245,3 +245,60 @@ test('1024×640: the editor gets the width (panel in a drawer) and usable panes'
   await page.click('[data-mode=morph]');
   await expect(page.locator('#panel')).toBeVisible();
 });
+
+test('first visit: a welcome with a one-click tour (demo → compare → edit); Help and About', async ({ page }) => {
+  await openApp(page);
+  const card = page.locator('.tour-card');
+  await expect(card).toBeVisible();
+  await expect(card).toContainText('Welcome to Actual Morph');
+  for (const [w, h] of SIZES) {
+    await page.setViewportSize({ width: w, height: h });
+    await expect(card).toBeInViewport({ ratio: 1 });
+    await page.screenshot({ path: `${ARTIFACTS}/ux/welcome-${w}.png` });
+  }
+  await page.setViewportSize({ width: 1280, height: 800 });
+  await page.click('[data-tour=next]');
+  await expect(card).toContainText('Tour 1 of 3');
+  await expect(page.locator('body')).toHaveAttribute('data-mode', 'morph');
+  await expect(page.locator('body')).toHaveAttribute('data-playing', 'true');
+  await page.click('[data-tour=next]');
+  await expect(card).toContainText('Tour 2 of 3');
+  await expect(page.locator('body')).toHaveAttribute('data-mode', 'compare');
+  await expect(page.locator('body')).toHaveAttribute('data-compare', 'ready');
+  await expect(card).toBeInViewport({ ratio: 1 });
+  await page.screenshot({ path: `${ARTIFACTS}/ux/tour-compare-1280.png` });
+  await page.click('[data-tour=next]');
+  await expect(card).toContainText('Tour 3 of 3');
+  await expect(page.locator('body')).toHaveAttribute('data-mode', 'edit');
+  await page.screenshot({ path: `${ARTIFACTS}/ux/tour-edit-1280.png` });
+  await page.click('[data-tour=next]');
+  await expect(card).toBeHidden();
+  // Help: shortcuts, U, metrics, colours, ARAP, the embed docs; Esc closes it.
+  await page.click('#open-help');
+  const help = page.locator('#help');
+  await expect(help).toBeVisible();
+  for (const t of ['Keyboard', 'What U means', 'worst area change', 'strain-energy density', 'ARAP']) await expect(help).toContainText(t);
+  await expect(help.locator('a[href="./embed.html"]')).toHaveCount(1);
+  for (const [w, h] of SIZES) {
+    await page.setViewportSize({ width: w, height: h });
+    await page.screenshot({ path: `${ARTIFACTS}/ux/help-${w}.png` });
+  }
+  await page.keyboard.press('Escape');
+  await expect(help).toBeHidden();
+  await page.click('#open-about');
+  const about = page.locator('#about');
+  await expect(about).toContainText('Actual Morphing: A Physics-Based Approach to Blending');
+  await expect(about).toContainText('Shi-Min Hu, Chen-Feng Li, Hui Zhang');
+  await page.screenshot({ path: `${ARTIFACTS}/ux/about-390.png` });
+  await about.locator('.doc-close').click();
+  await expect(about).toBeHidden();
+  // The tour starts from Help too; the welcome does not come back.
+  await page.setViewportSize({ width: 1280, height: 800 });
+  await page.reload();
+  await expect(page.locator('body')).toHaveAttribute('data-restored', 'true');
+  await expect(card).toBeHidden();
+  await page.click('#open-help');
+  await page.click('#help [data-tour=start]');
+  await expect(help).toBeHidden();
+  await expect(card).toContainText('Tour 1 of 3');
+});

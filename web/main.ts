@@ -19,6 +19,7 @@ import { barLengthDeviation } from './ui/bar-length';
 import { CompareViews } from './ui/compare';
 import { demoButtons } from './ui/demo-buttons';
 import { bindExports } from './ui/exports';
+import { Onboarding } from './ui/onboarding';
 import { readProblemFile } from './ui/problem-file';
 import { Banner, SolveHud } from './ui/hud';
 import { $, Panel, drawLegend, ladderFrames } from './ui/panel';
@@ -696,3 +697,13 @@ if (saved) {
   loadDemo('bar-arch');
   editor.history.clear();
 }
+const onboarding = new Onboarding({
+  demo: () => {
+    setMode('morph');
+    if (demoId !== 'bar-arch' || edited) loadDemo('bar-arch');
+    pb.play();
+  },
+  compare: () => setMode('compare'),
+  edit: () => setMode('edit'),
+});
+if (!saved) onboarding.welcomeOnce();

@@ -1,16 +1,22 @@
-// Keyboard: space = play/pause, ← → = one frame, Home/End = first/last frame.
+// Keyboard: space = play/pause, ← → = one frame, Home/End = first/last frame. A frame
+// slider is marked `data-frames`; other controls keep their own keys.
 import type { Playback } from './clock';
 
-function typing(t: EventTarget | null): boolean {
+/** The focused control uses this key itself (typing, a slider other than the frame one, Space on a button), or a dialog is open. */
+function ownsKey(t: EventTarget | null, key: string): boolean {
   if (!(t instanceof HTMLElement)) return false;
+  if (t.closest('dialog')) return true;
   if (t.isContentEditable) return true;
   if (t instanceof HTMLTextAreaElement || t instanceof HTMLSelectElement) return true;
-  return t instanceof HTMLInputElement && t.type !== 'range' && t.type !== 'checkbox' && t.type !== 'button';
+  if (key === ' ' && (t instanceof HTMLButtonElement || t instanceof HTMLAnchorElement || t.tagName === 'SUMMARY')) return true;
+  if (!(t instanceof HTMLInputElement)) return false;
+  if (t.type === 'range') return !t.hasAttribute('data-frames');
+  return t.type !== 'checkbox' || key === ' ';
 }
 
 export function bindKeys(pb: Playback, enabled: () => boolean = () => true): void {
   window.addEventListener('keydown', (ev) => {
-    if (!enabled() || typing(ev.target) || ev.ctrlKey || ev.metaKey || ev.altKey) return;
+    if (!enabled() || ownsKey(ev.target, ev.key) || ev.ctrlKey || ev.metaKey || ev.altKey) return;
     switch (ev.key) {
       case ' ':
         ev.preventDefault();
