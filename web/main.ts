@@ -471,7 +471,7 @@ async function updateCompare(): Promise<void> {
 
 function setMode(m: Mode): void {
   mode = m;
-  for (const b of document.querySelectorAll<HTMLButtonElement>('[data-mode]')) b.setAttribute('aria-pressed', String(b.dataset.mode === m));
+  for (const b of document.querySelectorAll<HTMLButtonElement>('button[data-mode]')) b.setAttribute('aria-pressed', String(b.dataset.mode === m));
   $('#stage-main').hidden = m !== 'morph';
   $('#compare').hidden = m !== 'compare';
   $('#editor').hidden = m !== 'edit';
@@ -580,7 +580,7 @@ function autosave(): void {
 function bindControls(): void {
   bindDrawer();
   demoButtons($('.demos'), DEMOS, (d) => loadDemo(d.id));
-  for (const b of document.querySelectorAll<HTMLButtonElement>('[data-mode]')) b.addEventListener('click', () => setMode(b.dataset.mode as Mode));
+  for (const b of document.querySelectorAll<HTMLButtonElement>('button[data-mode]')) b.addEventListener('click', () => setMode(b.dataset.mode as Mode));
   $('#play').addEventListener('click', () => pb.toggle());
   $('#prev').addEventListener('click', () => pb.step(-1));
   $('#next').addEventListener('click', () => pb.step(1));

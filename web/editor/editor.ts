@@ -58,6 +58,7 @@ class Pane {
     this.select = document.createElement('select');
     this.select.className = 'pane-key';
     this.select.title = 'Which key shape this pane shows';
+    this.select.setAttribute('aria-label', `Key shape in the ${side} pane`);
     this.select.addEventListener('change', () => {
       this.key = Number(this.select.value);
       editor.render();
