@@ -12,8 +12,10 @@ test('reload restores the project', async ({ page }) => {
   await page.selectOption('#colour', 'checker');
   const before = await page.evaluate(() => JSON.stringify(window.__morph.editor()));
   await page.reload();
-  await solved(page, 1);
+  // The kept path is shown at once (same inputs: no re-solve).
+  await page.waitForFunction(() => window.__morph?.restoredPath === true);
   await expect(page.locator('body')).toHaveAttribute('data-restored', 'true');
+  expect(await page.evaluate(() => window.__morph.solves)).toBe(0);
   expect(await page.evaluate(() => JSON.stringify(window.__morph.editor()))).toBe(before);
   expect(await page.evaluate(() => window.__morph.result!.nFrames)).toBe(17);
   await expect(page.locator('[data-demo=bar-rot90]')).toHaveAttribute('aria-pressed', 'true');

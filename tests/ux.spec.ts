@@ -302,3 +302,56 @@ test('first visit: a welcome with a one-click tour (demo → compare → edit); 
   await expect(help).toBeHidden();
   await expect(card).toContainText('Tour 1 of 3');
 });
+
+const demoSvg = (name: string) => readFileSync(new URL(`../web/demos/${name}`, import.meta.url), 'utf8');
+
+test('reload shows the kept path at once and re-solves only when the inputs changed; user outlines and images come back', async ({ page }) => {
+  test.setTimeout(60_000);
+  await openApp(page);
+  await page.click('[data-demo=gymnast-ab]');
+  await solved(page, 2, 30_000);
+  const before = await page.evaluate(() => ({ e: window.__morph.result!.energy, n: window.__morph.result!.nFrames, f: [...window.__morph.result!.frames.slice(0, 50)] }));
+  // The user's own outlines and an image per key.
+  await page.setInputFiles('#detail-outline-0', { name: 'mine-a.svg', mimeType: 'image/svg+xml', buffer: Buffer.from(demoSvg('figure-a.svg')) });
+  await page.setInputFiles('#detail-outline-1', { name: 'mine-b.svg', mimeType: 'image/svg+xml', buffer: Buffer.from(demoSvg('figure-b.svg')) });
+  await expect(page.locator('body')).toHaveAttribute('data-detail', 'on');
+  const png = await page.evaluate(() => {
+    const c = document.createElement('canvas');
+    c.width = c.height = 32;
+    const g = c.getContext('2d')!;
+    g.fillStyle = '#2060c0';
+    g.fillRect(0, 0, 32, 32);
+    return c.toDataURL('image/png').split(',')[1]!;
+  });
+  for (const k of [0, 1]) await page.setInputFiles(`#detail-image-${k}`, { name: `paint-${k}.png`, mimeType: 'image/png', buffer: Buffer.from(png, 'base64') });
+  await expect(page.locator('.detail-key').nth(1)).toContainText('paint-1.png');
+  await page.waitForTimeout(300);
+  const t0 = Date.now();
+  await page.reload();
+  await page.waitForFunction(() => window.__morph?.restoredPath === true && window.__morph.drawn > 0);
+  const ms = Date.now() - t0;
+  const after = await page.evaluate(() => ({ e: window.__morph.result!.energy, n: window.__morph.result!.nFrames, f: [...window.__morph.result!.frames.slice(0, 50)] }));
+  expect(after).toEqual(before);
+  await expect(page.locator('#status')).toContainText('restored');
+  await expect(page.locator('.detail-key').nth(0)).toContainText('mine-a.svg');
+  await expect(page.locator('.detail-key').nth(1)).toContainText('paint-1.png');
+  await expect(page.locator('body')).toHaveAttribute('data-detail', 'on');
+  await page.waitForTimeout(1000);
+  expect(await page.evaluate(() => window.__morph.solves)).toBe(0);
+  console.log(`reload → kept path drawn in ${ms} ms (gymnast-ab, 65 frames)`);
+  for (const [w, h] of SIZES) {
+    await page.setViewportSize({ width: w, height: h });
+    await page.screenshot({ path: `${ARTIFACTS}/ux/reloaded-${w}.png` });
+  }
+  // Other inputs (ν changed in the autosave): the path is solved again.
+  await page.evaluate(() => {
+    const k = 'actual-morph/autosave/v1';
+    const o = JSON.parse(localStorage.getItem(k)!);
+    o.project.material.poisson = 0.1;
+    localStorage.setItem(k, JSON.stringify(o));
+  });
+  await page.reload();
+  await solved(page, 1, 30_000);
+  expect(await page.evaluate(() => window.__morph.restoredPath)).toBe(false);
+  expect(await page.evaluate(() => window.__morph.result!.energy)).not.toBe(before.e);
+});

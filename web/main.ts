@@ -2,7 +2,8 @@
 import './styles.css';
 import './ui/ui.css';
 import { DEMOS, demo } from './demos/index';
-import { DetailController } from './detail/index';
+import { DetailController, type DetailSnapshot } from './detail/index';
+import type { DetailDemoSpec } from './demos/detail-demos';
 import { Editor, type ChangeMode } from './editor/editor';
 import { editorMessage } from './editor/messages';
 import * as M from './editor/model';
@@ -20,6 +21,8 @@ import { CompareViews } from './ui/compare';
 import { demoButtons } from './ui/demo-buttons';
 import { bindExports } from './ui/exports';
 import { Onboarding } from './ui/onboarding';
+import * as idb from './ui/idb';
+import { loadPath, savePath } from './ui/path-cache';
 import { readProblemFile } from './ui/problem-file';
 import { Banner, SolveHud } from './ui/hud';
 import { $, Panel, drawLegend, ladderFrames } from './ui/panel';
@@ -30,6 +33,8 @@ type Mode = 'morph' | 'compare' | 'edit';
 
 /** Steps per segment while dragging. */
 const LIVE_STEPS = 16;
+/** The user's outlines and images in IndexedDB (web/ui/idb.ts). */
+const DETAIL_KEY = 'detail/v1';
 
 interface Display {
   colour: ColourMode;
@@ -47,6 +52,8 @@ interface MorphDebug {
   drawn: number;
   drawnFrames: number[];
   solves: number;
+  /** The path on screen after a reload was the kept one (no re-solve). */
+  restoredPath: boolean;
   liveSolves: number;
   error: { code: string; message: string; quad?: number; node?: number; key?: number } | null;
   timings: {
@@ -86,6 +93,7 @@ const debug: MorphDebug = {
   drawn: 0,
   drawnFrames: [],
   solves: 0,
+  restoredPath: false,
   liveSolves: 0,
   error: null,
   timings: { liveRoundTripMs: [], liveWorkerMs: [], liveReports: [] },
@@ -281,6 +289,7 @@ async function solveFull(): Promise<void> {
   const problem = currentProblem();
   if (!problem) return;
   const gen = ++fullGen;
+  const solvedWith = { ...options };
   livePending = false;
   const frames = ladderFrames(problem.steps, problem.keys.length);
   panel.setLadder(options.init === 'arap' ? [frames[frames.length - 1]!] : frames, 0, false);
@@ -314,6 +323,7 @@ async function solveFull(): Promise<void> {
     document.body.dataset.solved = String(debug.solves);
     if (mode === 'compare') void updateCompare();
     autosave();
+    void savePath(problem, solvedWith, r);
   } catch (e) {
     if (gen !== fullGen || isSolverError(e, 'superseded')) return;
     if (isSolverError(e, 'cancelled')) {
@@ -506,6 +516,7 @@ function loadDemo(id: string): void {
   delete debug.timings.demoSolvedDraw;
   const p = d.problem();
   void detail.loadDemo(d.detail ?? null, p);
+  saveDetail();
   editor.history.push(editor.project);
   editor.load(M.fromProblem(p));
   editor.backgrounds.clear();
@@ -635,6 +646,7 @@ function bindControls(): void {
     }
     bannerBox.clear('file');
     void detail.loadDemo(null, p);
+    saveDetail();
     editor.history.push(editor.project);
     editor.load(M.fromProblem(p));
     demoId = null;
@@ -659,6 +671,33 @@ function bindControls(): void {
 }
 
 // ---------------------------------------------------------------- start
+
+/**
+ * After a reload: the kept path at once if it was solved from these inputs (else the ARAP
+ * preview and a solve), and the user's outlines and images (or the demo's).
+ */
+async function resume(problem: Problem, spec: DetailDemoSpec | undefined): Promise<void> {
+  const [path, snap] = await Promise.all([loadPath(problem, options), idb.get<DetailSnapshot>(DETAIL_KEY)]);
+  if (snap) void detail.restore(snap, problem);
+  else if (spec) void detail.loadDemo(spec, problem);
+  if (path) {
+    accept(path, problem, true);
+    panel.setLadder(path.report.levels.map((l) => l.frames), 0, true);
+    panel.setStatus(`restored: ${path.nFrames} frames, U = ${fmt(path.energy, 4)} (solved before the reload; the inputs are unchanged)`, 'ready');
+    debug.restoredPath = true;
+    document.body.dataset.solved = 'restored';
+  } else {
+    preview(problem);
+    await solveFull();
+  }
+  pb.play();
+}
+
+/** Keep the user's outlines and images with the autosave (none for a demo's). */
+function saveDetail(): void {
+  void idb.put(DETAIL_KEY, detail.snapshot());
+}
+detail.onUserChange = saveDetail;
 
 bindControls();
 view.setStyle(display);
@@ -686,12 +725,11 @@ if (saved) {
   edited = saved.display.edited === true;
   const restored = M.toProblem(saved.project);
   const spec = demoId ? demo(demoId)?.detail : undefined;
-  if (spec && !M.isIncomplete(restored)) void detail.loadDemo(spec, restored);
   syncControls();
   setMode('morph');
   document.body.dataset.restored = 'true';
-  if (M.isIncomplete(M.toProblem(saved.project))) setMode('edit');
-  void solveFull().then(() => pb.play());
+  if (M.isIncomplete(restored)) setMode('edit');
+  else void resume(restored, spec);
 } else {
   setMode('morph');
   loadDemo('bar-arch');

@@ -16,7 +16,8 @@ import { areaCentroid, fitRings, parseSvgOutline, ringsBox } from './svg';
 interface Slot {
   /** As imported (world units, y up) and where its image goes. */
   source: { name: string; rings: Rings; rect: Box; warnings: string[]; exact?: boolean } | null;
-  image: { name: string; image: TexImageSource } | null;
+  /** `file`: the imported file, kept for the autosave. */
+  image: { name: string; image: TexImageSource; file?: Blob } | null;
   error: string | null;
 }
 
@@ -73,6 +74,13 @@ function loadImage(file: Blob): Promise<HTMLImageElement> {
   });
 }
 
+/** The user's outlines and images per key (not a demo's), as the autosave keeps them. */
+export interface DetailSnapshot {
+  placement: 'drawn' | 'fit';
+  resolution: number;
+  slots: { source: Slot['source']; image: { name: string; file: Blob } | null }[];
+}
+
 export class DetailController {
   readonly layer: DetailLayer;
   private core: Core | null = null;
@@ -95,6 +103,8 @@ export class DetailController {
   readonly debug: DetailDebug;
   /** Show frame f (pauses playback); set by the page. */
   seek: ((f: number) => void) | null = null;
+  /** The user changed the outlines or images (import, draw, remove, options). */
+  onUserChange: (() => void) | null = null;
   /** Errors worth a banner (import and build failures); null once a build succeeds. */
   onError: ((message: string | null) => void) | null = null;
 
@@ -148,16 +158,21 @@ export class DetailController {
     res.value = String(this.resolution);
     res.addEventListener('change', () => {
       this.resolution = Number(res.value);
+      this.onUserChange?.();
       void this.rebuild(true);
     });
     const place = el('select', { id: 'detail-place' });
     place.append(el('option', { value: 'drawn', textContent: 'as drawn' }), el('option', { value: 'fit', textContent: 'fit to mesh' }));
     place.addEventListener('change', () => {
       this.placement = place.value === 'fit' ? 'fit' : 'drawn';
+      this.onUserChange?.();
       void this.rebuild(true);
     });
     const clear = el('button', { type: 'button', id: 'detail-clear', textContent: 'Remove detail' });
-    clear.addEventListener('click', () => this.clear());
+    clear.addEventListener('click', () => {
+      this.clear();
+      this.onUserChange?.();
+    });
     this.host.replaceChildren(
       el('h2', { textContent: 'Detailed shape' }),
       el('p', {
@@ -268,6 +283,38 @@ export class DetailController {
     await this.rebuild(true);
   }
 
+  /** The user's outlines and images, or null if there are none (nothing, or a demo's). */
+  snapshot(): DetailSnapshot | null {
+    if (this.paint || !this.slots.some((s) => s.source || s.image)) return null;
+    return {
+      placement: this.placement,
+      resolution: this.resolution,
+      slots: this.slots.map((s) => ({ source: s.source, image: s.image?.file ? { name: s.image.name, file: s.image.file } : null })),
+    };
+  }
+
+  /** Bring back a snapshot for `problem` (ignored if its key count differs). */
+  async restore(snap: DetailSnapshot, problem: Problem): Promise<void> {
+    if (snap.slots.length !== problem.keys.length) return;
+    await this.loadDemo(null, problem);
+    this.placement = snap.placement === 'fit' ? 'fit' : 'drawn';
+    this.resolution = snap.resolution;
+    (this.host.querySelector('#detail-res') as HTMLSelectElement).value = String(this.resolution);
+    (this.host.querySelector('#detail-place') as HTMLSelectElement).value = this.placement;
+    for (const [k, s] of snap.slots.entries()) {
+      this.slots[k]!.source = s.source;
+      if (s.image) {
+        try {
+          this.slots[k]!.image = { name: s.image.name, image: await loadImage(s.image.file), file: s.image.file };
+        } catch {
+          // An image the browser no longer decodes: the outline still comes back.
+        }
+      }
+    }
+    this.renderKeys();
+    await this.rebuild(true);
+  }
+
   private async loadCore(): Promise<Core> {
     this.core ??= await loadCore();
     return this.core;
@@ -306,6 +353,7 @@ export class DetailController {
     this.paint = null;
     const ok = this.setOutline(c, k, file.name, text);
     this.renderKeys();
+    if (ok) this.onUserChange?.();
     if (ok) await this.rebuild(true);
   }
 
@@ -322,15 +370,17 @@ export class DetailController {
     // Drawn over the view: in world units already, whatever the placement.
     if (ok) this.slots[k]!.source!.exact = true;
     this.renderKeys();
+    if (ok) this.onUserChange?.();
     if (ok) await this.rebuild(true);
   }
 
   async importImage(k: number, file: File): Promise<void> {
     try {
       const img = await loadImage(file);
-      this.slots[k]!.image = { name: file.name, image: img };
+      this.slots[k]!.image = { name: file.name, image: img, file };
       this.paint = null;
       this.renderKeys();
+      this.onUserChange?.();
       this.scheduleGrid(0);
     } catch (e) {
       this.setStatus(`Key ${keyName(k)} image “${file.name}”: ${e instanceof Error ? e.message : String(e)}`, 'error');
