@@ -53,7 +53,8 @@ test('export downloads the path as valid JSON; save and open round-trip the prob
   await page.click('#export-svg');
   const svg = readFileSync(await (await dl3).path(), 'utf8');
   expect(svg).toContain('<svg');
-  expect(svg.match(/<polygon/g)!.length).toBe(14 * 64);
+  // 8×8 cells per quad, cut further along the colour bands' edges.
+  expect(svg.match(/<polygon/g)!.length).toBeGreaterThanOrEqual(14 * 64);
   await page.click('summary');
   const dl4 = page.waitForEvent('download');
   await page.click('#export-png');

@@ -355,3 +355,107 @@ test('reload shows the kept path at once and re-solves only when the inputs chan
   expect(await page.evaluate(() => window.__morph.restoredPath)).toBe(false);
   expect(await page.evaluate(() => window.__morph.result!.energy)).not.toBe(before.e);
 });
+
+test('smaller things: plot labels, report fits, drag clamp, point size, preview caption, source image note, compare detail, smooth SVG checker', async ({ page }) => {
+  test.setTimeout(90_000);
+  await openApp(page);
+  await page.click('[data-tour=skip]');
+  // The report table fits the panel: no cell is clipped.
+  const clipped = await page.evaluate(() => {
+    const wrap = document.querySelector<HTMLElement>('.report-wrap')!;
+    return { over: wrap.scrollWidth - wrap.clientWidth, cells: [...document.querySelectorAll<HTMLElement>('#report td, #report th')].filter((c) => c.scrollWidth > c.clientWidth + 1).length };
+  });
+  expect(clipped).toEqual({ over: 0, cells: 0 });
+  await page.locator('#step-plot').scrollIntoViewIfNeeded();
+  await page.locator('#panel').screenshot({ path: `${ARTIFACTS}/ux/panel-result-1280.png` });
+  // The SVG export's checker: at frame 0 (the source key) every piece lies in one checker square.
+  await page.selectOption('#colour', 'checker');
+  await page.evaluate(() => {
+    const s = document.querySelector<HTMLInputElement>('#scrub')!;
+    s.value = '0';
+    s.dispatchEvent(new Event('input'));
+  });
+  await page.click('summary');
+  const dl = page.waitForEvent('download');
+  await page.click('#export-svg');
+  const svg = readFileSync((await (await dl).path())!, 'utf8');
+  const polys = [...svg.matchAll(/<polygon points="([^"]+)"/g)].map((m) => m[1]!.split(' ').map((p) => p.split(',').map(Number) as [number, number]));
+  const xs = polys.flat().map((p) => p[0]);
+  const ys = polys.flat().map((p) => -p[1]);
+  const [x0, x1, y0] = [Math.min(...xs), Math.max(...xs), Math.min(...ys)];
+  const cellOf = ([x, y]: [number, number]) => [((x - x0) / (x1 - x0)) * 12, ((-y - y0) / (x1 - x0)) * 12] as const;
+  let straddling = 0;
+  for (const poly of polys) {
+    const c = poly.map(cellOf);
+    const ca = c.reduce((s, v) => s + v[0], 0) / c.length;
+    const cb = c.reduce((s, v) => s + v[1], 0) / c.length;
+    const [ia, ib] = [Math.floor(ca), Math.floor(cb)];
+    if (c.some(([a, b]) => a < ia - 1e-3 || a > ia + 1 + 1e-3 || b < ib - 1e-3 || b > ib + 1 + 1e-3)) straddling++;
+  }
+  expect(polys.length).toBeGreaterThan(14 * 64);
+  expect(straddling).toBe(0);
+  // “Source image” without an image says so.
+  await page.selectOption('#colour', 'image');
+  await expect(page.locator('#banner')).toContainText('there is none yet');
+  await page.selectOption('#colour', 'bands');
+  // The preview's caption does not cover the drawing.
+  await page.click('[data-mode=edit]');
+  await page.waitForTimeout(300);
+  const overlap = await page.evaluate(() => {
+    const label = document.querySelector<HTMLElement>('#view-label')!.getBoundingClientRect();
+    const r = window.__morph.result!;
+    let top = Infinity;
+    for (let i = 0; i < r.frames.length; i += 2) top = Math.min(top, window.__morph.pageXY(r.frames[i]!, r.frames[i + 1]!)[1]);
+    return label.bottom - top;
+  });
+  expect(overlap).toBeLessThanOrEqual(0);
+  // Dragged out of the pane, a point stays inside it.
+  const dot = page.locator('.pane[data-side=target] [data-node="23"] .dot');
+  const b = (await dot.boundingBox())!;
+  const pane = (await page.locator('.pane[data-side=target] svg').boundingBox())!;
+  await page.mouse.move(b.x + b.width / 2, b.y + b.height / 2);
+  await page.mouse.down();
+  await page.mouse.move(pane.x + pane.width + 300, pane.y - 200, { steps: 4 });
+  await page.mouse.up();
+  const after = (await dot.boundingBox())!;
+  expect(after.x + after.width / 2).toBeLessThanOrEqual(pane.x + pane.width);
+  expect(after.y + after.height / 2).toBeGreaterThanOrEqual(pane.y);
+  await page.click('[data-act=undo]');
+  // After refining twice the points are smaller than a fifth of the mesh's edges on screen.
+  await page.click('[data-act=refine]');
+  await page.click('[data-act=refine]');
+  await page.waitForFunction(() => window.__morph.editor().quads.length === 14 * 16);
+  const sizes = await page.evaluate(() => {
+    const svg = document.querySelector('.pane[data-side=source] svg')!;
+    const r = Number(svg.querySelector('.node .dot')!.getAttribute('r'));
+    const q = svg.querySelector('.quad')!.getAttribute('points')!.split(' ').map((p) => p.split(',').map(Number));
+    return { r, edge: Math.hypot(q[1]![0]! - q[0]![0]!, q[1]![1]! - q[0]![1]!) };
+  });
+  expect(2 * sizes.r).toBeLessThan(sizes.edge / 2);
+  for (const [w, h] of SIZES) {
+    await page.setViewportSize({ width: w, height: h });
+    await page.waitForTimeout(200);
+    await page.screenshot({ path: `${ARTIFACTS}/ux/refined-edit-${w}.png` });
+  }
+  await page.setViewportSize({ width: 1280, height: 800 });
+  // Compare keeps the figure's detailed outline: its fill colour is drawn in the physics view.
+  await page.click('[data-demo=figure-detail]');
+  await page.click('[data-mode=compare]');
+  await expect(page.locator('body')).toHaveAttribute('data-detail', 'on', { timeout: 30_000 });
+  await expect(page.locator('body')).toHaveAttribute('data-compare', 'ready', { timeout: 30_000 });
+  await page.waitForTimeout(500);
+  const fillPixels = await page.evaluate(() => {
+    const c = document.querySelector<HTMLCanvasElement>('#compare .view-host[data-kind=solve] canvas')!;
+    const g = document.createElement('canvas');
+    g.width = c.width;
+    g.height = c.height;
+    const ctx = g.getContext('2d')!;
+    ctx.drawImage(c, 0, 0);
+    const d = ctx.getImageData(0, 0, g.width, g.height).data;
+    let n = 0;
+    for (let i = 0; i < d.length; i += 4) if (Math.abs(d[i]! - 0xd9) < 12 && Math.abs(d[i + 1]! - 0xa4) < 12 && Math.abs(d[i + 2]! - 0x41) < 12) n++;
+    return n;
+  });
+  expect(fillPixels).toBeGreaterThan(2000);
+  await page.screenshot({ path: `${ARTIFACTS}/ux/compare-figure-1280.png` });
+});

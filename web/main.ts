@@ -119,6 +119,11 @@ const client = new SolverClient({
 const editor = new Editor($('#editor'));
 const mainHost = $('#morph-view');
 const view = new MorphView(mainHost);
+// The path is fitted below the view's caption.
+view.topInset = () => {
+  const l = $('#view-label');
+  return l.textContent ? l.offsetTop + l.offsetHeight : 0;
+};
 /** Detailed outlines and images per key, drawn over the morph (web/detail/). */
 const detail = new DetailController(view, $('#detail'));
 detail.onError = (m) => (m ? banner(m, 'error', 'detail') : bannerBox.clear('detail'));
@@ -128,6 +133,7 @@ detail.seek = (f) => {
 };
 const pb = new Playback();
 const compare = new CompareViews($('#compare'));
+compare.onView = (v) => detail.attach(v);
 
 let mode: Mode = 'morph';
 let demoId: string | null = null;
@@ -291,6 +297,8 @@ async function solveFull(): Promise<void> {
   const gen = ++fullGen;
   const solvedWith = { ...options };
   livePending = false;
+  // An error was about the inputs before this change; the solve says again if it stays.
+  clearError();
   const frames = ladderFrames(problem.steps, problem.keys.length);
   panel.setLadder(options.init === 'arap' ? [frames[frames.length - 1]!] : frames, 0, false);
   panel.setStatus(`solving (${options.method})…`, 'solving');
@@ -556,6 +564,8 @@ function syncControls(): void {
 
 function setDisplay(d: Partial<Display>): void {
   display = { ...display, ...d };
+  if (d.colour === 'image' && !editor.backgrounds.get(0))
+    banner('“Source image” paints the picture of key A onto the material, and there is none yet: in Edit, use “Image…” on the Source pane (or drop a picture there). Coloured bands until then.', 'info');
   view.setStyle(display);
   compare.setStyle(display);
   $('#legend').hidden = display.colour !== 'energy';

@@ -83,6 +83,8 @@ export interface DetailSnapshot {
 
 export class DetailController {
   readonly layer: DetailLayer;
+  /** Other views drawing the same detail (see `attach`). */
+  private readonly mirrors: { view: MorphView; layer: DetailLayer }[] = [];
   private core: Core | null = null;
   private slots: Slot[] = [];
   private problem: Problem | null = null;
@@ -150,7 +152,7 @@ export class DetailController {
   private buildPanel(): void {
     const check = (id: string, label: string, key: keyof LayerStyle) => {
       const i = el('input', { type: 'checkbox', id, checked: this.layer.getStyle()[key] });
-      i.addEventListener('change', () => this.layer.setStyle({ [key]: i.checked }));
+      i.addEventListener('change', () => this.setLayerStyle({ [key]: i.checked }));
       return el('label', { className: 'row' }, i, ` ${label}`);
     };
     const res = el('select', { id: 'detail-res' });
@@ -283,6 +285,26 @@ export class DetailController {
     await this.rebuild(true);
   }
 
+  /**
+   * Draw the detailed shape over another view of a path of the same mesh too (Compare's
+   * three views): outline, fill and mesh as set here; the image morph stays in the main view.
+   */
+  attach(view: MorphView): void {
+    const layer = new DetailLayer(view);
+    layer.setStyle({ ...this.layer.getStyle(), image: false });
+    view.overlay.add(layer.group);
+    view.beforeRender = (f) => layer.update(f);
+    this.mirrors.push({ view, layer });
+    const p = this.problem;
+    layer.setDetail(this.detail, p ? new Uint32Array(p.quads.flat()) : new Uint32Array(), p?.keys.length ?? 0);
+    view.setStyle({ body: this.detail === null });
+  }
+
+  private setLayerStyle(s: Partial<LayerStyle>): void {
+    this.layer.setStyle(s);
+    for (const m of this.mirrors) m.layer.setStyle({ ...s, image: false });
+  }
+
   /** The user's outlines and images, or null if there are none (nothing, or a demo's). */
   snapshot(): DetailSnapshot | null {
     if (this.paint || !this.slots.some((s) => s.source || s.image)) return null;
@@ -412,6 +434,10 @@ export class DetailController {
     const p = this.problem;
     this.layer.setDetail(d, p ? new Uint32Array(p.quads.flat()) : new Uint32Array(), p?.keys.length ?? 0);
     this.view.setStyle({ body: d === null });
+    for (const m of this.mirrors) {
+      m.layer.setDetail(d, p ? new Uint32Array(p.quads.flat()) : new Uint32Array(), p?.keys.length ?? 0);
+      m.view.setStyle({ body: d === null });
+    }
     this.debug.active = d !== null;
     document.body.dataset.detail = d ? 'on' : 'off';
   }

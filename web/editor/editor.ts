@@ -240,7 +240,9 @@ class Pane {
       }
     lens.sort((a, b) => a - b);
     const edgePx = lens.length ? lens[Math.floor(lens.length / 2)]! * this.editor.transform(this.size).s : 100;
-    const r = Math.max(3.5, Math.min(8, edgePx / 5));
+    // Points shrink with the mesh (a refined mesh stays visible between them).
+    const r = Math.max(1.6, Math.min(8, edgePx / 6));
+    this.svg.style.setProperty('--dot-stroke', `${Math.max(0.8, Math.min(2, r / 2.5)).toFixed(2)}px`);
     const showNum = edgePx >= 26;
     this.svg.style.setProperty('--num-size', `${edgePx >= 40 ? 15 : 12}px`);
     key.forEach((v, n) => {
@@ -252,7 +254,7 @@ class Pane {
       if (pins.has(n)) cls.push('pinned');
       if (errHere && err!.node === n) cls.push('bad');
       const g = el('g', { class: cls.join(' '), 'data-node': n, transform: `translate(${x.toFixed(1)},${y.toFixed(1)})` });
-      g.append(el('circle', { r: Math.max(9, 2 * r), class: 'hit' }));
+      g.append(el('circle', { r: Math.max(Math.min(9, edgePx / 2), 2 * r), class: 'hit' }));
       g.append(pins.has(n) ? el('rect', { x: -r, y: -r, width: 2 * r, height: 2 * r, class: 'dot' }) : el('circle', { r, class: 'dot' }));
       if (showNum || cls.length > 1) {
         const t = el('text', { x: r + 2, y: -r - 1, class: 'num' });

@@ -1,13 +1,56 @@
 // The current frame as an SVG document: each element drawn as k×k cells through the shape
-// functions, each cell filled with the colour at its centre.
+// functions. Cells are cut along the texture's band and checker lines (in the source key's
+// coordinates), so its edges are smooth curves, not staircases; each piece has one colour.
 import type { PathResult } from '../solver/protocol';
 import { BAND_COLOURS, HeatScale, heatCss, type ColourMode } from './colors';
-import { bounds, gridWeights, interpolate, meshEdges } from './shape';
+import { bounds, meshEdges, shape } from './shape';
 
 const K = 8;
 
+/** A vertex of a cell piece: its (ξ, η) in the element and its texture-lattice coordinates. */
+interface Vert {
+  xi: number;
+  eta: number;
+  a: number;
+  b: number;
+}
+
+/** Split a convex polygon by the line `v[key]` = level (values interpolated along edges). */
+function cut(poly: Vert[], key: 'a' | 'b', level: number): Vert[][] {
+  const lo: Vert[] = [];
+  const hi: Vert[] = [];
+  for (let i = 0; i < poly.length; i++) {
+    const p = poly[i]!;
+    const q = poly[(i + 1) % poly.length]!;
+    (p[key] < level ? lo : hi).push(p);
+    if ((p[key] < level) !== (q[key] < level)) {
+      const f = (level - p[key]) / (q[key] - p[key]);
+      const v = { xi: p.xi + f * (q.xi - p.xi), eta: p.eta + f * (q.eta - p.eta), a: p.a + f * (q.a - p.a), b: p.b + f * (q.b - p.b) };
+      v[key] = level;
+      lo.push(v);
+      hi.push({ ...v });
+    }
+  }
+  return [lo, hi].filter((x) => x.length >= 3);
+}
+
+/** Cut a polygon along every integer line of `a` and `b` it crosses. */
+function cutLattice(poly: Vert[]): Vert[][] {
+  let pieces = [poly];
+  for (const key of ['a', 'b'] as const) {
+    const next: Vert[][] = [];
+    for (const pc of pieces) {
+      const vs = pc.map((v) => v[key]);
+      let parts = [pc];
+      for (let l = Math.floor(Math.min(...vs)) + 1; l < Math.max(...vs); l++) parts = parts.flatMap((x) => cut(x, key, l));
+      next.push(...parts);
+    }
+    pieces = next;
+  }
+  return pieces;
+}
+
 export function frameSvg(quads: Uint32Array, source: Float64Array, r: PathResult, frame: number, colour: ColourMode, wireframe: boolean): string {
-  const w = gridWeights(K);
   const nn = r.nNodes;
   const off = frame * nn * 2;
   const fr = r.frames.subarray(off, off + 2 * nn);
@@ -22,36 +65,53 @@ export function frameSvg(quads: Uint32Array, source: Float64Array, r: PathResult
   const nq = r.nQuads;
   const step = Math.max(0, Math.min(r.nFrames - 2, frame - 1));
   const cells: string[] = [];
-  // Each cell is also stroked in its own colour so neighbours overlap and no seam shows.
+  // Each piece is also stroked in its own colour so neighbours overlap and no seam shows.
   const seam = (0.0015 * Math.max(vb[2]!, vb[3]!)).toFixed(5);
   const p = (x: number, y: number) => `${x.toFixed(4)},${(-y).toFixed(4)}`;
-  const fill = (e: number, sx: number, sy: number): string => {
-    if (r.inverted[frame * nq + e]) return '#eb1a1a';
-    if (colour === 'energy') return heatCss(scale.t(r.energyDensity[step * nq + e] ?? 0));
+  const CHECKER = 12;
+  /** The texture's lattice at a source-key point: bands are a ∈ [0, n), checker squares (a, b) unit cells. */
+  const lattice = (sx: number, sy: number): [number, number] => {
     const u = (sx - src.minX) / sw;
     const v = (sy - src.minY) / sh;
+    if (colour === 'checker') return alongX ? [u * CHECKER, v * CHECKER * (sh / sw)] : [v * CHECKER, u * CHECKER * (sw / sh)];
+    return [Math.min(BAND_COLOURS.length - 1e-9, Math.max(0, (alongX ? u : v) * BAND_COLOURS.length)), 0];
+  };
+  const textured = colour !== 'energy';
+  const fill = (e: number, a: number, b: number): string => {
+    if (r.inverted[frame * nq + e]) return '#eb1a1a';
+    if (colour === 'energy') return heatCss(scale.t(r.energyDensity[step * nq + e] ?? 0));
     if (colour === 'checker') {
-      const cellsN = 12;
-      const a = alongX ? u * cellsN : v * cellsN;
-      const b = alongX ? v * cellsN * (sh / sw) : u * cellsN * (sw / sh);
-      const hue = (Math.floor(a) / cellsN) * 300;
-      return `hsl(${hue.toFixed(0)} 75% ${(Math.floor(a) + Math.floor(b)) % 2 === 0 ? 58 : 78}%)`;
+      const [i, j] = [Math.floor(a), Math.floor(b)];
+      return `hsl(${((i / CHECKER) * 300).toFixed(0)} 75% ${(i + j) % 2 === 0 ? 58 : 78}%)`;
     }
-    const t = alongX ? u : v;
-    const i = Math.min(BAND_COLOURS.length - 1, Math.max(0, Math.floor(t * BAND_COLOURS.length)));
-    return BAND_COLOURS[i]!;
+    return BAND_COLOURS[Math.min(BAND_COLOURS.length - 1, Math.max(0, Math.floor(a)))]!;
+  };
+  const n = [0, 0, 0, 0];
+  const at = (xy: ArrayLike<number>, q: Uint32Array, xi: number, eta: number): [number, number] => {
+    shape(xi, eta, n);
+    let x = 0;
+    let y = 0;
+    for (let k = 0; k < 4; k++) ((x += n[k]! * xy[2 * q[k]!]!), (y += n[k]! * xy[2 * q[k]! + 1]!));
+    return [x, y];
   };
   for (let e = 0; e < nq; e++) {
     const q = quads.subarray(4 * e, 4 * e + 4);
+    const flat = r.inverted[frame * nq + e] === 1 || !textured;
     for (let j = 0; j < K; j++)
       for (let i = 0; i < K; i++) {
-        const idx = [j * (K + 1) + i, j * (K + 1) + i + 1, (j + 1) * (K + 1) + i + 1, (j + 1) * (K + 1) + i];
-        const pts = idx.map((v) => interpolate(fr, 0, q, w, 4 * v));
-        const s = idx.map((v) => interpolate(source, 0, q, w, 4 * v));
-        const sx = (s[0]![0] + s[1]![0] + s[2]![0] + s[3]![0]) / 4;
-        const sy = (s[0]![1] + s[1]![1] + s[2]![1] + s[3]![1]) / 4;
-        const c = fill(e, sx, sy);
-        cells.push(`<polygon points="${pts.map(([x, y]) => p(x, y)).join(' ')}" fill="${c}" stroke="${c}" stroke-width="${seam}"/>`);
+        const corner = (ii: number, jj: number): Vert => {
+          const [xi, eta] = [-1 + (2 * ii) / K, -1 + (2 * jj) / K];
+          const [a, b] = lattice(...at(source, q, xi, eta));
+          return { xi, eta, a, b };
+        };
+        const cell = [corner(i, j), corner(i + 1, j), corner(i + 1, j + 1), corner(i, j + 1)];
+        for (const piece of flat ? [cell] : cutLattice(cell)) {
+          const ca = piece.reduce((s, v) => s + v.a, 0) / piece.length;
+          const cb = piece.reduce((s, v) => s + v.b, 0) / piece.length;
+          const c = fill(e, ca, cb);
+          const pts = piece.map((v) => p(...at(fr, q, v.xi, v.eta))).join(' ');
+          cells.push(`<polygon points="${pts}" fill="${c}" stroke="${c}" stroke-width="${seam}"/>`);
+        }
       }
   }
   const edges = meshEdges(quads);

@@ -201,6 +201,8 @@ export class MorphView {
   readonly overlay = new THREE.Group();
   /** Called before each render with the frame about to be drawn (to update the overlay). */
   beforeRender: ((frame: number) => void) | null = null;
+  /** Screen pixels kept clear at the top when fitting (a caption over the view). */
+  topInset: () => number = () => 0;
   /** Also fit this box (content beyond the mesh, e.g. a detailed outline). */
   fitExtra: Box | null = null;
 
@@ -494,7 +496,10 @@ export class MorphView {
 
   private updateCamera(): void {
     const w = Math.max(1, this.host.clientWidth);
-    const h = Math.max(1, this.host.clientHeight);
+    const fullH = Math.max(1, this.host.clientHeight);
+    // The box is fitted below the inset (at most half the view).
+    const inset = Math.min(Math.max(0, this.topInset()), fullH / 2);
+    const h = fullH - inset;
     const b = this.box;
     const cx = (b.minX + b.maxX) / 2;
     const cy = (b.minY + b.maxY) / 2;
@@ -505,7 +510,7 @@ export class MorphView {
     else bw = bh * aspect;
     this.camera.left = cx - bw / 2;
     this.camera.right = cx + bw / 2;
-    this.camera.top = cy + bh / 2;
+    this.camera.top = cy + bh / 2 + (bh * inset) / h;
     this.camera.bottom = cy - bh / 2;
     this.camera.updateProjectionMatrix();
   }

@@ -16,6 +16,8 @@ export class CompareViews {
   private views: Map<string, MorphView> | null = null;
   private style: Partial<ViewStyle> = {};
   private image: SourceImage | null = null;
+  /** Called once per view as it is made (e.g. to draw a detailed shape over it too). */
+  onView: ((v: MorphView) => void) | null = null;
 
   constructor(private readonly root: HTMLElement) {}
 
@@ -28,6 +30,7 @@ export class CompareViews {
         v.setStyle(this.style);
         v.setImage(this.image);
         this.views.set(host.dataset.kind!, v);
+        this.onView?.(v);
       }
     }
     let box: Box | undefined;

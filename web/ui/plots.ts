@@ -29,7 +29,7 @@ export function drawStepPlot(canvas: HTMLCanvasElement, series: Series[], curren
   g.clearRect(0, 0, cw, ch);
   const L = 58;
   const R = 10;
-  const T = 10;
+  const T = 26;
   const B = 26;
   const w = cw - L - R;
   const h = ch - T - B;
@@ -52,14 +52,27 @@ export function drawStepPlot(canvas: HTMLCanvasElement, series: Series[], curren
   g.lineTo(L + w, T + h);
   g.stroke();
   g.fillStyle = '#30343b';
+  // Title, and the series in their colours (the dashed line is the frame on screen).
+  g.font = '600 13px system-ui, sans-serif';
+  g.textAlign = 'left';
+  g.textBaseline = 'top';
+  g.fillText('Energy per step, Uⁱ', 0, 2);
   g.font = '13px system-ui, sans-serif';
+  g.textAlign = 'right';
+  let lx = cw - R;
+  for (const s of [...series].reverse()) {
+    g.fillStyle = s.colour;
+    g.fillText(`— ${s.label}`, lx, 2);
+    lx -= g.measureText(`— ${s.label}`).width + 10;
+  }
+  g.fillStyle = '#30343b';
   g.textAlign = 'right';
   g.textBaseline = 'middle';
   g.fillText(fmt(max, 2), L - 5, T + 6);
   g.fillText('0', L - 5, T + h);
   g.textAlign = 'center';
   g.textBaseline = 'top';
-  g.fillText('step', L + w / 2, T + h + 6);
+  g.fillText('step i', L + w / 2, T + h + 6);
   g.textAlign = 'left';
   g.fillText('1', L, T + h + 6);
   g.textAlign = 'right';
@@ -95,20 +108,23 @@ export function drawStepPlot(canvas: HTMLCanvasElement, series: Series[], curren
 }
 
 export function reportTable(table: HTMLTableElement, report: SolveReport | null): void {
-  const head = ['level', 'frames', 'iter.', 'energy U', '‖∇U‖', 'ms', 'stop'];
+  const head = ['#', 'frames', 'iter.', 'U', '‖∇U‖', 'ms', 'stop'];
+  const titles = ['ladder level', 'frames at this level', 'iterations', 'energy U at the end of the level', 'gradient norm at the end', 'time (ms)', 'why the level stopped'];
   const rows = report?.levels ?? [];
   const thead = document.createElement('thead');
   const tr = document.createElement('tr');
-  for (const h of head) {
+  for (const [i, h] of head.entries()) {
     const th = document.createElement('th');
     th.textContent = h;
+    th.title = titles[i]!;
+    th.scope = 'col';
     tr.appendChild(th);
   }
   thead.appendChild(tr);
   const tbody = document.createElement('tbody');
   rows.forEach((l, i) => {
     const r = document.createElement('tr');
-    for (const v of [String(i + 1), String(l.frames), String(l.iterations), fmt(l.energy, 4), fmt(l.gradient_norm, 2), l.time_ms.toFixed(0), l.stop]) {
+    for (const v of [String(i + 1), String(l.frames), String(l.iterations), fmt(l.energy, 4), fmt(l.gradient_norm, 1), l.time_ms.toFixed(0), l.stop]) {
       const td = document.createElement('td');
       td.textContent = v;
       r.appendChild(td);
