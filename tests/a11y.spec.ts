@@ -2,7 +2,7 @@
 // serious or critical violation; keyboard reachability with a visible focus.
 import { createRequire } from 'node:module';
 import { expect, test, type Page } from '@playwright/test';
-import { ARTIFACTS, openApp } from './helpers';
+import { ARTIFACTS, openApp, solved } from './helpers';
 
 // The embed page sets a strict CSP in a meta tag; the injected axe script is the test's, not the page's.
 test.use({ bypassCSP: true });
@@ -113,4 +113,20 @@ test('keyboard: Tab reaches every header, playback and panel control, each with 
   await page.keyboard.press('Space');
   await expect(page.locator('[data-tool=quad]')).toHaveAttribute('aria-pressed', 'true');
   await page.screenshot({ path: `${ARTIFACTS}/ux/focus-edit-1280.png` });
+  // The panes by keyboard: ] picks point 1, the arrows move it (a full solve follows).
+  await page.focus('[data-tool=move]');
+  await page.keyboard.press('Space');
+  const solves = await page.evaluate(() => window.__morph.solves);
+  const target = page.locator('.pane[data-side=target] svg');
+  await target.focus();
+  await page.keyboard.press(']');
+  await expect(target.locator('.node.selected')).toHaveAttribute('data-node', '0');
+  await expect(target).toHaveAttribute('aria-label', /point 1 selected/);
+  const x0 = await page.evaluate(() => window.__morph.editor().keys[1]![0]![0]);
+  for (let i = 0; i < 3; i++) await page.keyboard.press('ArrowRight');
+  await solved(page, solves + 1);
+  const x1 = await page.evaluate(() => window.__morph.editor().keys[1]![0]![0]);
+  expect(x1).toBeGreaterThan(x0);
+  expect(await page.evaluate(() => window.__morph.problem!.keys[1]![0]![0])).toBe(x1);
+  await page.screenshot({ path: `${ARTIFACTS}/ux/focus-pane-1280.png` });
 });

@@ -88,6 +88,11 @@ class Pane {
     head.append(label, this.select, this.status, img, clear, this.fileInput);
     this.svg = document.createElementNS(SVGNS, 'svg');
     this.svg.classList.add('pane-svg');
+    // By keyboard: focus the pane, [ and ] pick a point, the arrows move it (Shift: further).
+    this.svg.setAttribute('tabindex', '0');
+    this.svg.setAttribute('role', 'application');
+    this.svg.setAttribute('aria-roledescription', 'editor pane');
+    this.svg.dataset.ownsKeys = '';
     this.callout = document.createElement('div');
     this.callout.className = 'callout';
     this.callout.hidden = true;
@@ -97,6 +102,7 @@ class Pane {
     this.root.append(head, body);
     host.appendChild(this.root);
     this.bindPointer();
+    this.bindKeys();
     body.addEventListener('dragover', (ev) => {
       ev.preventDefault();
       body.classList.add('drop');
@@ -125,6 +131,37 @@ class Pane {
     const { s, cx, cy } = this.editor.transform(this.size);
     const [w, h] = this.size;
     return [(px - w / 2) / s + cx, cy - (py - h / 2) / s];
+  }
+
+  /** [ ] select the previous/next point; arrows move it (a drag: live solves, a full one after). */
+  private bindKeys(): void {
+    let idle: ReturnType<typeof setTimeout> | null = null;
+    this.svg.addEventListener('keydown', (ev) => {
+      const ed = this.editor;
+      const n = M.nNodes(ed.project);
+      if (n === 0) return;
+      const cur = ed.selected && 'node' in ed.selected ? ed.selected.node : -1;
+      if (ev.key === '[' || ev.key === ']') {
+        ev.preventDefault();
+        ed.selected = { node: (cur + (ev.key === ']' ? 1 : n - 1) + (cur < 0 && ev.key === '[' ? 1 : 0)) % n };
+        ed.render();
+        return;
+      }
+      const d = { ArrowLeft: [-1, 0], ArrowRight: [1, 0], ArrowUp: [0, 1], ArrowDown: [0, -1] }[ev.key];
+      if (!d || cur < 0) return;
+      const v = ed.project.keys[this.key]![cur];
+      if (!v) return;
+      ev.preventDefault();
+      const box = ed.visibleBox();
+      const stepW = (ev.shiftKey ? 0.05 : 0.01) * Math.max(box.maxX - box.minX, box.maxY - box.minY);
+      if (!idle) ed.beginDrag();
+      else clearTimeout(idle);
+      ed.dragTo(this.key, cur, [v[0] + d[0]! * stepW, v[1] + d[1]! * stepW]);
+      idle = setTimeout(() => {
+        idle = null;
+        ed.endDrag();
+      }, 400);
+    });
   }
 
   private bindPointer(): void {
@@ -208,6 +245,8 @@ class Pane {
     this.status.dataset.missing = String(missing.length);
     const [w, h] = this.size;
     this.svg.setAttribute('viewBox', `0 0 ${w} ${h}`);
+    const sel = ed.selected && 'node' in ed.selected ? `, point ${ed.selected.node + 1} selected` : '';
+    this.svg.setAttribute('aria-label', `${this.side === 'source' ? 'Source' : 'Target'} pane, key ${M.keyName(this.key)}: ${key.length} points${sel}. [ and ] pick a point, the arrow keys move it.`);
     const parts: SVGElement[] = [];
     const bg = ed.backgrounds.get(this.key);
     if (bg) {

@@ -1,9 +1,11 @@
 // Keyboard: space = play/pause, ← → = one frame, Home/End = first/last frame. A frame
-// slider is marked `data-frames`; other controls keep their own keys.
+// slider is marked `data-frames`; other controls keep their own keys, and the arrows belong
+// to anything inside `data-owns-keys` (the editor's panes).
 import type { Playback } from './clock';
 
 /** The focused control uses this key itself (typing, a slider other than the frame one, Space on a keyboard-focused button), or a dialog is open. */
 function ownsKey(t: EventTarget | null, key: string): boolean {
+  if (t instanceof Element && t.closest('[data-owns-keys]')) return key.startsWith('Arrow');
   if (!(t instanceof HTMLElement)) return false;
   if (t.closest('dialog')) return true;
   if (t.isContentEditable) return true;
