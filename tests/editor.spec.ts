@@ -1,6 +1,6 @@
 // The editor: point pairs, quads, live re-solve while dragging, rejected meshes.
 import { expect, test, type Page } from '@playwright/test';
-import { ARTIFACTS, expectNoProblems, openApp, pixelAt, recordTiming, seek, solved, watchProblems } from './helpers';
+import { ARTIFACTS, expectNoProblems, openApp, pixelAt, recordTiming, seek, solidPng, solved, watchProblems } from './helpers';
 
 const pane = (page: Page, side: 'source' | 'target') => page.locator(`.pane[data-side=${side}] svg`);
 const node = (page: Page, side: 'source' | 'target', n: number) => page.locator(`.pane[data-side=${side}] [data-node="${n}"]`);
@@ -223,15 +223,8 @@ test('pins, adding and removing keys, and a background image used as the texture
   await solved(page, 4);
   expect(await page.evaluate(() => [window.__morph.problem!.keys.length, window.__morph.result!.nFrames])).toEqual([2, 65]);
   // A plain green image on the source pane, then “Source image” colouring.
-  const png = await page.evaluate(() => {
-    const c = document.createElement('canvas');
-    c.width = c.height = 64;
-    const g = c.getContext('2d')!;
-    g.fillStyle = '#10a040';
-    g.fillRect(0, 0, 64, 64);
-    return c.toDataURL('image/png').split(',')[1]!;
-  });
-  await page.setInputFiles('[data-role=source-image]', { name: 'green.png', mimeType: 'image/png', buffer: Buffer.from(png, 'base64') });
+  const png = await solidPng(page, '#10a040');
+  await page.setInputFiles('[data-role=source-image]', { name: 'green.png', mimeType: 'image/png', buffer: png });
   await expect(page.locator('.pane[data-side=source] image')).toHaveCount(1);
   await page.selectOption('#colour', 'image');
   await page.locator('#wireframe').uncheck();

@@ -85,3 +85,19 @@ export function recordTiming(name: string, value: unknown): void {
 export function expectNoProblems(problems: string[]): void {
   expect(problems).toEqual([]);
 }
+
+/** A plain PNG of one colour, drawn by the page (for image imports). */
+export async function solidPng(page: Page, colour: string, size = 64): Promise<Buffer> {
+  const b64 = await page.evaluate(
+    ([colour, size]) => {
+      const c = document.createElement('canvas');
+      c.width = c.height = size;
+      const g = c.getContext('2d')!;
+      g.fillStyle = colour;
+      g.fillRect(0, 0, size, size);
+      return c.toDataURL('image/png').split(',')[1]!;
+    },
+    [colour, size] as [string, number],
+  );
+  return Buffer.from(b64, 'base64');
+}

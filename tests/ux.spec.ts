@@ -2,7 +2,7 @@
 // without harm, editor hints, small screens, onboarding, accessibility, reload.
 import { readFileSync } from 'node:fs';
 import { expect, test, type Page } from '@playwright/test';
-import { ARTIFACTS, openApp, solved } from './helpers';
+import { ARTIFACTS, openApp, solidPng, solved } from './helpers';
 
 const SIZES = [
   [1280, 800],
@@ -212,6 +212,11 @@ test('phone (390 px): no horizontal overflow in any mode, the panel is a drawer,
   await page.keyboard.press('Escape');
   await expect(page.locator('#panel')).toBeHidden();
   await expect(page.locator('#panel-toggle')).toBeFocused();
+  // A press beside the open drawer closes it too.
+  await page.click('#panel-toggle');
+  await expect(page.locator('#panel')).toBeVisible();
+  await page.mouse.click(20, 400);
+  await expect(page.locator('#panel')).toBeHidden();
   await page.click('[data-mode=compare]');
   await expect(page.locator('body')).toHaveAttribute('data-compare', 'ready');
   expect(await width()).toEqual([390, 390, 390]);
@@ -315,15 +320,8 @@ test('reload shows the kept path at once and re-solves only when the inputs chan
   await page.setInputFiles('#detail-outline-0', { name: 'mine-a.svg', mimeType: 'image/svg+xml', buffer: Buffer.from(demoSvg('figure-a.svg')) });
   await page.setInputFiles('#detail-outline-1', { name: 'mine-b.svg', mimeType: 'image/svg+xml', buffer: Buffer.from(demoSvg('figure-b.svg')) });
   await expect(page.locator('body')).toHaveAttribute('data-detail', 'on');
-  const png = await page.evaluate(() => {
-    const c = document.createElement('canvas');
-    c.width = c.height = 32;
-    const g = c.getContext('2d')!;
-    g.fillStyle = '#2060c0';
-    g.fillRect(0, 0, 32, 32);
-    return c.toDataURL('image/png').split(',')[1]!;
-  });
-  for (const k of [0, 1]) await page.setInputFiles(`#detail-image-${k}`, { name: `paint-${k}.png`, mimeType: 'image/png', buffer: Buffer.from(png, 'base64') });
+  const png = await solidPng(page, '#2060c0');
+  for (const k of [0, 1]) await page.setInputFiles(`#detail-image-${k}`, { name: `paint-${k}.png`, mimeType: 'image/png', buffer: png });
   await expect(page.locator('.detail-key').nth(1)).toContainText('paint-1.png');
   await page.waitForTimeout(300);
   const t0 = Date.now();
