@@ -194,17 +194,21 @@ test('a mesh the core rejects shows the message at the offending quad and keeps 
   expect(err.message.length).toBeGreaterThan(5);
   expect(err.key).toBe(1);
   await expect(page.locator('.pane[data-side=target] .callout')).toBeVisible();
-  await expect(page.locator('.pane[data-side=target] .callout')).toContainText('quad');
+  // In the editor's numbering: quads and points from 1, keys by letter.
+  await expect(page.locator('.pane[data-side=target] .callout')).toContainText(`The quad in red (quad ${err.quad! + 1} of key B)`);
+  await expect(page.locator('.editor-hint')).toBeHidden();
   await expect(page.locator(`.pane[data-side=target] .quad.bad[data-quad="${err.quad}"]`)).toHaveCount(1);
   await expect(page.locator('#banner')).toContainText('last good path');
   const after = await page.evaluate(() => ({ frames: [...window.__morph.result!.frames], solves: window.__morph.solves }));
   expect(after.solves).toBe(good.solves);
   expect(after.frames).toEqual(good.frames);
   await page.screenshot({ path: `${ARTIFACTS}/editor-error.png` });
-  // Undo clears the error.
+  // Undo clears the error, its callout and its banner.
   await page.click('[data-act=undo]');
   await solved(page, good.solves + 1);
   await expect(page.locator('body')).not.toHaveAttribute('data-error', /.+/);
+  await expect(page.locator('.pane[data-side=target] .callout')).toBeHidden();
+  await expect(page.locator('#banner')).toBeHidden();
 });
 
 test('pins, adding and removing keys, and a background image used as the texture', async ({ page }) => {

@@ -154,32 +154,6 @@ test('building a mesh: neutral next-step hints in the editor’s numbering, no r
   }
 });
 
-test('a real mesh error is red, at the quad, in the editor’s numbering', async ({ page }) => {
-  await openApp(page);
-  await page.click('[data-mode=edit]');
-  const dot = (n: number) => page.locator(`.pane[data-side=target] [data-node="${n}"] .dot`);
-  const c = async (n: number) => {
-    const b = (await dot(n).boundingBox())!;
-    return [b.x + b.width / 2, b.y + b.height / 2] as const;
-  };
-  const [x, y] = await c(4);
-  const [x0, y0] = await c(0);
-  await page.mouse.move(x, y);
-  await page.mouse.down();
-  await page.mouse.move(x0 - 70, y0 + 50, { steps: 1 });
-  await page.mouse.up();
-  await expect(page.locator('body')).toHaveAttribute('data-error', /quad/);
-  const err = await page.evaluate(() => window.__morph.error!);
-  const callout = page.locator('.pane[data-side=target] .callout');
-  await expect(callout).toContainText(`The quad in red (quad ${err.quad! + 1} of key B)`);
-  await expect(page.locator('#banner')).toContainText(`quad ${err.quad! + 1} of key B`);
-  await expect(page.locator('.editor-hint')).toBeHidden();
-  await page.screenshot({ path: `${ARTIFACTS}/ux/editor-error-1280.png` });
-  await page.click('[data-act=undo]');
-  await expect(callout).toBeHidden();
-  await expect(page.locator('#banner')).toBeHidden();
-});
-
 /** Controls that stick out of the viewport (the demo row scrolls inside itself). */
 async function outside(page: Page): Promise<string[]> {
   return page.evaluate(() => {
