@@ -1,6 +1,6 @@
 // The editor: point pairs, quads, live re-solve while dragging, rejected meshes.
 import { expect, test, type Page } from '@playwright/test';
-import { ARTIFACTS, expectNoProblems, openApp, pixelAt, recordTiming, seek, solved, watchProblems } from './helpers';
+import { ARTIFACTS, expectNoProblems, openApp, pixelAt, recordTiming, seek, solidPng, solved, watchProblems } from './helpers';
 
 const pane = (page: Page, side: 'source' | 'target') => page.locator(`.pane[data-side=${side}] svg`);
 const node = (page: Page, side: 'source' | 'target', n: number) => page.locator(`.pane[data-side=${side}] [data-node="${n}"]`);
@@ -194,17 +194,21 @@ test('a mesh the core rejects shows the message at the offending quad and keeps 
   expect(err.message.length).toBeGreaterThan(5);
   expect(err.key).toBe(1);
   await expect(page.locator('.pane[data-side=target] .callout')).toBeVisible();
-  await expect(page.locator('.pane[data-side=target] .callout')).toContainText('quad');
+  // In the editor's numbering: quads and points from 1, keys by letter.
+  await expect(page.locator('.pane[data-side=target] .callout')).toContainText(`The quad in red (quad ${err.quad! + 1} of key B)`);
+  await expect(page.locator('.editor-hint')).toBeHidden();
   await expect(page.locator(`.pane[data-side=target] .quad.bad[data-quad="${err.quad}"]`)).toHaveCount(1);
   await expect(page.locator('#banner')).toContainText('last good path');
   const after = await page.evaluate(() => ({ frames: [...window.__morph.result!.frames], solves: window.__morph.solves }));
   expect(after.solves).toBe(good.solves);
   expect(after.frames).toEqual(good.frames);
   await page.screenshot({ path: `${ARTIFACTS}/editor-error.png` });
-  // Undo clears the error.
+  // Undo clears the error, its callout and its banner.
   await page.click('[data-act=undo]');
   await solved(page, good.solves + 1);
   await expect(page.locator('body')).not.toHaveAttribute('data-error', /.+/);
+  await expect(page.locator('.pane[data-side=target] .callout')).toBeHidden();
+  await expect(page.locator('#banner')).toBeHidden();
 });
 
 test('pins, adding and removing keys, and a background image used as the texture', async ({ page }) => {
@@ -223,15 +227,8 @@ test('pins, adding and removing keys, and a background image used as the texture
   await solved(page, 4);
   expect(await page.evaluate(() => [window.__morph.problem!.keys.length, window.__morph.result!.nFrames])).toEqual([2, 65]);
   // A plain green image on the source pane, then “Source image” colouring.
-  const png = await page.evaluate(() => {
-    const c = document.createElement('canvas');
-    c.width = c.height = 64;
-    const g = c.getContext('2d')!;
-    g.fillStyle = '#10a040';
-    g.fillRect(0, 0, 64, 64);
-    return c.toDataURL('image/png').split(',')[1]!;
-  });
-  await page.setInputFiles('[data-role=source-image]', { name: 'green.png', mimeType: 'image/png', buffer: Buffer.from(png, 'base64') });
+  const png = await solidPng(page, '#10a040');
+  await page.setInputFiles('[data-role=source-image]', { name: 'green.png', mimeType: 'image/png', buffer: png });
   await expect(page.locator('.pane[data-side=source] image')).toHaveCount(1);
   await page.selectOption('#colour', 'image');
   await page.locator('#wireframe').uncheck();

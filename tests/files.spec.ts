@@ -12,8 +12,10 @@ test('reload restores the project', async ({ page }) => {
   await page.selectOption('#colour', 'checker');
   const before = await page.evaluate(() => JSON.stringify(window.__morph.editor()));
   await page.reload();
-  await solved(page, 1);
+  // The kept path is shown at once (same inputs: no re-solve).
+  await page.waitForFunction(() => window.__morph?.restoredPath === true);
   await expect(page.locator('body')).toHaveAttribute('data-restored', 'true');
+  expect(await page.evaluate(() => window.__morph.solves)).toBe(0);
   expect(await page.evaluate(() => JSON.stringify(window.__morph.editor()))).toBe(before);
   expect(await page.evaluate(() => window.__morph.result!.nFrames)).toBe(17);
   await expect(page.locator('[data-demo=bar-rot90]')).toHaveAttribute('aria-pressed', 'true');
@@ -51,7 +53,8 @@ test('export downloads the path as valid JSON; save and open round-trip the prob
   await page.click('#export-svg');
   const svg = readFileSync(await (await dl3).path(), 'utf8');
   expect(svg).toContain('<svg');
-  expect(svg.match(/<polygon/g)!.length).toBe(14 * 64);
+  // 8×8 cells per quad, cut further along the colour bands' edges.
+  expect(svg.match(/<polygon/g)!.length).toBeGreaterThanOrEqual(14 * 64);
   await page.click('summary');
   const dl4 = page.waitForEvent('download');
   await page.click('#export-png');

@@ -1,21 +1,30 @@
 // Actual Morph, the page: demos, the solved path drawn and played back, compare, editor.
 import './styles.css';
+import './ui/ui.css';
 import { DEMOS, demo } from './demos/index';
-import { DetailController } from './detail/index';
+import { DetailController, type DetailSnapshot } from './detail/index';
+import type { DetailDemoSpec } from './demos/detail-demos';
 import { Editor, type ChangeMode } from './editor/editor';
+import { editorMessage } from './editor/messages';
 import * as M from './editor/model';
 import { Playback, type LoopMode } from './playback/clock';
 import { bindKeys } from './playback/keyboard';
 import type { ColourMode } from './scene/colors';
 import { MorphView, type ViewData } from './scene/view';
 import { SolverClient, SolverError, isSolverError } from './solver/client';
-import { parseProblem, problemToJson, type Init, type Method, type Problem, type SolveOptions, type StepEnergy } from './solver/problem';
+import { problemToJson, type Init, type Method, type Problem, type SolveOptions, type StepEnergy } from './solver/problem';
 import type { PathResult, SolveReport } from './solver/protocol';
+import { bindDrawer } from './ui/drawer';
 import { download, readText } from './ui/files';
 import { barLengthDeviation } from './ui/bar-length';
 import { CompareViews } from './ui/compare';
 import { demoButtons } from './ui/demo-buttons';
 import { bindExports } from './ui/exports';
+import { Onboarding } from './ui/onboarding';
+import * as idb from './ui/idb';
+import { loadPath, savePath } from './ui/path-cache';
+import { readProblemFile } from './ui/problem-file';
+import { Banner, SolveHud } from './ui/hud';
 import { $, Panel, drawLegend, ladderFrames } from './ui/panel';
 import { fmt } from './ui/plots';
 import * as store from './ui/storage';
@@ -24,6 +33,8 @@ type Mode = 'morph' | 'compare' | 'edit';
 
 /** Steps per segment while dragging. */
 const LIVE_STEPS = 16;
+/** The user's outlines and images in IndexedDB (web/ui/idb.ts). */
+const DETAIL_KEY = 'detail/v1';
 
 interface Display {
   colour: ColourMode;
@@ -41,6 +52,8 @@ interface MorphDebug {
   drawn: number;
   drawnFrames: number[];
   solves: number;
+  /** The path on screen after a reload was the kept one (no re-solve). */
+  restoredPath: boolean;
   liveSolves: number;
   error: { code: string; message: string; quad?: number; node?: number; key?: number } | null;
   timings: {
@@ -80,6 +93,7 @@ const debug: MorphDebug = {
   drawn: 0,
   drawnFrames: [],
   solves: 0,
+  restoredPath: false,
   liveSolves: 0,
   error: null,
   timings: { liveRoundTripMs: [], liveWorkerMs: [], liveReports: [] },
@@ -105,15 +119,21 @@ const client = new SolverClient({
 const editor = new Editor($('#editor'));
 const mainHost = $('#morph-view');
 const view = new MorphView(mainHost);
+// The path is fitted below the view's caption.
+view.topInset = () => {
+  const l = $('#view-label');
+  return l.textContent ? l.offsetTop + l.offsetHeight : 0;
+};
 /** Detailed outlines and images per key, drawn over the morph (web/detail/). */
 const detail = new DetailController(view, $('#detail'));
-detail.onError = (m) => banner(m);
+detail.onError = (m) => (m ? banner(m, 'error', 'detail') : bannerBox.clear('detail'));
 detail.seek = (f) => {
   pb.pause();
   pb.seek(f);
 };
 const pb = new Playback();
 const compare = new CompareViews($('#compare'));
+compare.onView = (v) => detail.attach(v);
 
 let mode: Mode = 'morph';
 let demoId: string | null = null;
@@ -232,33 +252,28 @@ function showError(message: string, code: string, where: { quad?: number; node?:
   if (code === 'incomplete') {
     // A normal step while picking point pairs, not a failure: the panes say what is next.
     panel.setStatus(message, 'info');
+    if (shown) $('#view-label').textContent = 'The last solved path: finish your mesh in the editor to solve it';
     editor.setError(null);
-    banner(null);
+    bannerBox.clear('solve');
     return;
   }
-  // The core numbers from 0; the editor labels points from 1.
-  const hint = where.node !== undefined ? ` (point ${where.node + 1} in the editor)` : where.quad !== undefined ? ' (in red in the editor)' : '';
-  const text = `${message}${hint}`;
+  // In the editor's numbering (points from 1, keys by letter); the culprit is drawn in red.
+  const text = editorMessage({ code, message, ...where });
   panel.setStatus(text, 'error');
   editor.setError({ message: text, ...where });
-  banner(shown ? `${text} — showing the last good path.` : text, 'error');
+  banner(shown ? `${text} — showing the last good path.` : text, 'error', 'solve');
 }
 
 function clearError(): void {
   debug.error = null;
   delete document.body.dataset.error;
   editor.setError(null);
-  banner(null);
+  bannerBox.clear('solve');
 }
 
-let bannerTimer: ReturnType<typeof setTimeout> | null = null;
-function banner(text: string | null, kind: 'error' | 'info' = 'error'): void {
-  const b = $('#banner');
-  if (bannerTimer) clearTimeout(bannerTimer);
-  b.hidden = !text;
-  b.textContent = text ?? '';
-  b.dataset.kind = kind;
-  if (text && kind === 'info') bannerTimer = setTimeout(() => (b.hidden = true), 5000);
+const bannerBox = new Banner($('#banner'));
+function banner(text: string | null, kind: 'error' | 'info' = 'error', tag = ''): void {
+  bannerBox.show(text, kind, tag);
 }
 
 /** Solve with step energy `e` (the select, the note's one-click switch). */
@@ -272,17 +287,31 @@ function setEnergy(e: StepEnergy): void {
 function setSolving(on: boolean): void {
   ($('#cancel') as HTMLButtonElement).disabled = !on;
   document.body.dataset.solving = String(on);
+  if (!on) hud.stop();
 }
+
+function cancelSolve(): void {
+  fullGen++;
+  client.cancel();
+  setSolving(false);
+  panel.setStatus('cancelled — the last good path stays on screen', 'info');
+  panel.setLadder([], 0, false);
+}
+const hud = new SolveHud($('#hud'), cancelSolve);
 
 async function solveFull(): Promise<void> {
   const problem = currentProblem();
   if (!problem) return;
   const gen = ++fullGen;
+  const solvedWith = { ...options };
   livePending = false;
+  // An error was about the inputs before this change; the solve says again if it stays.
+  clearError();
   const frames = ladderFrames(problem.steps, problem.keys.length);
   panel.setLadder(options.init === 'arap' ? [frames[frames.length - 1]!] : frames, 0, false);
   panel.setStatus(`solving (${options.method})…`, 'solving');
   setSolving(true);
+  hud.start(`Solving the least-energy path (${options.method})`, frames);
   const t0 = performance.now();
   try {
     // All keys equal (e.g. a fresh grid template): the morph stands still, and the linear
@@ -291,7 +320,10 @@ async function solveFull(): Promise<void> {
     const r = still
       ? await client.baseline(problem, options, 'linear')
       : await client.solve(problem, options, (p) => {
-          if (gen === fullGen) panel.progress(p, frames);
+          if (gen === fullGen) {
+            panel.progress(p, frames);
+            hud.progress(p, frames);
+          }
         });
     if (gen !== fullGen) return;
     if (still) r.report.notes.push('all keys are equal, so the morph stands still: drag points on the target pane');
@@ -306,6 +338,7 @@ async function solveFull(): Promise<void> {
     document.body.dataset.solved = String(debug.solves);
     if (mode === 'compare') void updateCompare();
     autosave();
+    void savePath(problem, solvedWith, r);
   } catch (e) {
     if (gen !== fullGen || isSolverError(e, 'superseded')) return;
     if (isSolverError(e, 'cancelled')) {
@@ -484,7 +517,7 @@ async function otherEnergyPath(s: NonNullable<typeof shown>): Promise<PathResult
 
 function setMode(m: Mode): void {
   mode = m;
-  for (const b of document.querySelectorAll<HTMLButtonElement>('[data-mode]')) b.setAttribute('aria-pressed', String(b.dataset.mode === m));
+  for (const b of document.querySelectorAll<HTMLButtonElement>('button[data-mode]')) b.setAttribute('aria-pressed', String(b.dataset.mode === m));
   $('#stage-main').hidden = m !== 'morph';
   $('#compare').hidden = m !== 'compare';
   $('#editor').hidden = m !== 'edit';
@@ -519,6 +552,7 @@ function loadDemo(id: string): void {
   delete debug.timings.demoSolvedDraw;
   const p = d.problem();
   void detail.loadDemo(d.detail ?? null, p);
+  saveDetail();
   editor.history.push(editor.project);
   editor.load(M.fromProblem(p));
   editor.backgrounds.clear();
@@ -559,6 +593,8 @@ function syncControls(): void {
 
 function setDisplay(d: Partial<Display>): void {
   display = { ...display, ...d };
+  if (d.colour === 'image' && !editor.backgrounds.get(0))
+    banner('“Source image” paints the picture of key A onto the material, and there is none yet: in Edit, use “Image…” on the Source pane (or drop a picture there). Coloured bands until then.', 'info');
   view.setStyle(display);
   compare.setStyle(display);
   $('#legend').hidden = display.colour !== 'energy';
@@ -592,8 +628,9 @@ function autosave(): void {
 }
 
 function bindControls(): void {
+  bindDrawer();
   demoButtons($('.demos'), DEMOS, (d) => loadDemo(d.id));
-  for (const b of document.querySelectorAll<HTMLButtonElement>('[data-mode]')) b.addEventListener('click', () => setMode(b.dataset.mode as Mode));
+  for (const b of document.querySelectorAll<HTMLButtonElement>('button[data-mode]')) b.addEventListener('click', () => setMode(b.dataset.mode as Mode));
   $('#play').addEventListener('click', () => pb.toggle());
   $('#prev').addEventListener('click', () => pb.step(-1));
   $('#next').addEventListener('click', () => pb.step(1));
@@ -634,13 +671,7 @@ function bindControls(): void {
   nu.addEventListener('input', () => ($('#poisson-out').textContent = Number(nu.value).toFixed(2)));
   nu.addEventListener('change', () => editProject((p) => (p.material.poisson = Math.max(-0.95, Math.min(0.49, Number(nu.value))))));
   $('#solve').addEventListener('click', () => void solveFull());
-  $('#cancel').addEventListener('click', () => {
-    fullGen++;
-    client.cancel();
-    setSolving(false);
-    panel.setStatus('cancelled — the last good path stays on screen', 'info');
-    panel.setLadder([], 0, false);
-  });
+  $('#cancel').addEventListener('click', cancelSolve);
   // Files.
   const open = $('#open-file') as HTMLInputElement;
   $('#open').addEventListener('click', () => open.click());
@@ -648,20 +679,24 @@ function bindControls(): void {
     const f = open.files?.[0];
     open.value = '';
     if (!f) return;
+    let p: Problem;
     try {
-      const p = parseProblem(await readText(f));
-      void detail.loadDemo(null, p);
-      editor.history.push(editor.project);
-      editor.load(M.fromProblem(p));
-      demoId = null;
-      options = { ...options, energy: p.energy ?? 'paper' };
-      syncControls();
-      pendingFirstDraw = null;
-      await solveFull();
-      autosave();
+      p = await readProblemFile(client, await readText(f));
     } catch (e) {
-      banner(`Cannot open “${f.name}”: ${e instanceof Error ? e.message : String(e)}`);
+      banner(`Cannot open “${f.name}”: ${e instanceof Error ? e.message : String(e)}. Your project is unchanged.`, 'error', 'file');
+      return;
     }
+    bannerBox.clear('file');
+    void detail.loadDemo(null, p);
+    saveDetail();
+    editor.history.push(editor.project);
+    editor.load(M.fromProblem(p));
+    demoId = null;
+    options = { ...options, energy: p.energy ?? 'paper' };
+    syncControls();
+    pendingFirstDraw = null;
+    autosave();
+    await solveFull();
   });
   $('#save').addEventListener('click', () => {
     const p = M.toProblem(editor.project);
@@ -679,6 +714,33 @@ function bindControls(): void {
 }
 
 // ---------------------------------------------------------------- start
+
+/**
+ * After a reload: the kept path at once if it was solved from these inputs (else the ARAP
+ * preview and a solve), and the user's outlines and images (or the demo's).
+ */
+async function resume(problem: Problem, spec: DetailDemoSpec | undefined): Promise<void> {
+  const [path, snap] = await Promise.all([loadPath(problem, options), idb.get<DetailSnapshot>(DETAIL_KEY)]);
+  if (snap) void detail.restore(snap, problem);
+  else if (spec) void detail.loadDemo(spec, problem);
+  if (path) {
+    accept(path, problem, true);
+    panel.setLadder(path.report.levels.map((l) => l.frames), 0, true);
+    panel.setStatus(`restored: ${path.nFrames} frames, U = ${fmt(path.energy, 4)} (solved before the reload; the inputs are unchanged)`, 'ready');
+    debug.restoredPath = true;
+    document.body.dataset.solved = 'restored';
+  } else {
+    preview(problem);
+    await solveFull();
+  }
+  pb.play();
+}
+
+/** Keep the user's outlines and images with the autosave (none for a demo's). */
+function saveDetail(): void {
+  void idb.put(DETAIL_KEY, detail.snapshot());
+}
+detail.onUserChange = saveDetail;
 
 bindControls();
 view.setStyle(display);
@@ -707,14 +769,23 @@ if (saved) {
   edited = saved.display.edited === true;
   const restored = M.toProblem(saved.project);
   const spec = demoId ? demo(demoId)?.detail : undefined;
-  if (spec && !M.isIncomplete(restored)) void detail.loadDemo(spec, restored);
   syncControls();
   setMode('morph');
   document.body.dataset.restored = 'true';
-  if (M.isIncomplete(M.toProblem(saved.project))) setMode('edit');
-  void solveFull().then(() => pb.play());
+  if (M.isIncomplete(restored)) setMode('edit');
+  else void resume(restored, spec);
 } else {
   setMode('morph');
   loadDemo('bar-arch');
   editor.history.clear();
 }
+const onboarding = new Onboarding({
+  demo: () => {
+    setMode('morph');
+    if (demoId !== 'bar-arch' || edited) loadDemo('bar-arch');
+    pb.play();
+  },
+  compare: () => setMode('compare'),
+  edit: () => setMode('edit'),
+});
+if (!saved) onboarding.welcomeOnce();

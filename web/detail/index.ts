@@ -16,7 +16,8 @@ import { areaCentroid, fitRings, parseSvgOutline, ringsBox } from './svg';
 interface Slot {
   /** As imported (world units, y up) and where its image goes. */
   source: { name: string; rings: Rings; rect: Box; warnings: string[]; exact?: boolean } | null;
-  image: { name: string; image: TexImageSource } | null;
+  /** `file`: the imported file, kept for the autosave. */
+  image: { name: string; image: TexImageSource; file?: Blob } | null;
   error: string | null;
 }
 
@@ -73,8 +74,17 @@ function loadImage(file: Blob): Promise<HTMLImageElement> {
   });
 }
 
+/** The user's outlines and images per key (not a demo's), as the autosave keeps them. */
+export interface DetailSnapshot {
+  placement: 'drawn' | 'fit';
+  resolution: number;
+  slots: { source: Slot['source']; image: { name: string; file: Blob } | null }[];
+}
+
 export class DetailController {
   readonly layer: DetailLayer;
+  /** Other views drawing the same detail (see `attach`). */
+  private readonly mirrors: { view: MorphView; layer: DetailLayer }[] = [];
   private core: Core | null = null;
   private slots: Slot[] = [];
   private problem: Problem | null = null;
@@ -95,8 +105,10 @@ export class DetailController {
   readonly debug: DetailDebug;
   /** Show frame f (pauses playback); set by the page. */
   seek: ((f: number) => void) | null = null;
-  /** Errors worth a banner (import and build failures). */
-  onError: ((message: string) => void) | null = null;
+  /** The user changed the outlines or images (import, draw, remove, options). */
+  onUserChange: (() => void) | null = null;
+  /** Errors worth a banner (import and build failures); null once a build succeeds. */
+  onError: ((message: string | null) => void) | null = null;
 
   constructor(
     private readonly view: MorphView,
@@ -140,7 +152,7 @@ export class DetailController {
   private buildPanel(): void {
     const check = (id: string, label: string, key: keyof LayerStyle) => {
       const i = el('input', { type: 'checkbox', id, checked: this.layer.getStyle()[key] });
-      i.addEventListener('change', () => this.layer.setStyle({ [key]: i.checked }));
+      i.addEventListener('change', () => this.setLayerStyle({ [key]: i.checked }));
       return el('label', { className: 'row' }, i, ` ${label}`);
     };
     const res = el('select', { id: 'detail-res' });
@@ -148,16 +160,21 @@ export class DetailController {
     res.value = String(this.resolution);
     res.addEventListener('change', () => {
       this.resolution = Number(res.value);
+      this.onUserChange?.();
       void this.rebuild(true);
     });
     const place = el('select', { id: 'detail-place' });
     place.append(el('option', { value: 'drawn', textContent: 'as drawn' }), el('option', { value: 'fit', textContent: 'fit to mesh' }));
     place.addEventListener('change', () => {
       this.placement = place.value === 'fit' ? 'fit' : 'drawn';
+      this.onUserChange?.();
       void this.rebuild(true);
     });
     const clear = el('button', { type: 'button', id: 'detail-clear', textContent: 'Remove detail' });
-    clear.addEventListener('click', () => this.clear());
+    clear.addEventListener('click', () => {
+      this.clear();
+      this.onUserChange?.();
+    });
     this.host.replaceChildren(
       el('h2', { textContent: 'Detailed shape' }),
       el('p', {
@@ -268,6 +285,58 @@ export class DetailController {
     await this.rebuild(true);
   }
 
+  /**
+   * Draw the detailed shape over another view of a path of the same mesh too (Compare's
+   * three views): outline, fill and mesh as set here; the image morph stays in the main view.
+   */
+  attach(view: MorphView): void {
+    const layer = new DetailLayer(view);
+    layer.setStyle({ ...this.layer.getStyle(), image: false });
+    view.overlay.add(layer.group);
+    view.beforeRender = (f) => layer.update(f);
+    this.mirrors.push({ view, layer });
+    const p = this.problem;
+    layer.setDetail(this.detail, p ? new Uint32Array(p.quads.flat()) : new Uint32Array(), p?.keys.length ?? 0);
+    view.setStyle({ body: this.detail === null });
+  }
+
+  private setLayerStyle(s: Partial<LayerStyle>): void {
+    this.layer.setStyle(s);
+    for (const m of this.mirrors) m.layer.setStyle({ ...s, image: false });
+  }
+
+  /** The user's outlines and images, or null if there are none (nothing, or a demo's). */
+  snapshot(): DetailSnapshot | null {
+    if (this.paint || !this.slots.some((s) => s.source || s.image)) return null;
+    return {
+      placement: this.placement,
+      resolution: this.resolution,
+      slots: this.slots.map((s) => ({ source: s.source, image: s.image?.file ? { name: s.image.name, file: s.image.file } : null })),
+    };
+  }
+
+  /** Bring back a snapshot for `problem` (ignored if its key count differs). */
+  async restore(snap: DetailSnapshot, problem: Problem): Promise<void> {
+    if (snap.slots.length !== problem.keys.length) return;
+    await this.loadDemo(null, problem);
+    this.placement = snap.placement === 'fit' ? 'fit' : 'drawn';
+    this.resolution = snap.resolution;
+    (this.host.querySelector('#detail-res') as HTMLSelectElement).value = String(this.resolution);
+    (this.host.querySelector('#detail-place') as HTMLSelectElement).value = this.placement;
+    for (const [k, s] of snap.slots.entries()) {
+      this.slots[k]!.source = s.source;
+      if (s.image) {
+        try {
+          this.slots[k]!.image = { name: s.image.name, image: await loadImage(s.image.file), file: s.image.file };
+        } catch {
+          // An image the browser no longer decodes: the outline still comes back.
+        }
+      }
+    }
+    this.renderKeys();
+    await this.rebuild(true);
+  }
+
   private async loadCore(): Promise<Core> {
     this.core ??= await loadCore();
     return this.core;
@@ -291,12 +360,22 @@ export class DetailController {
   }
 
   async importOutline(k: number, file: File): Promise<void> {
+    if (file.type.startsWith('image/') && file.type !== 'image/svg+xml') {
+      const msg = `${file.name} is a picture, not an SVG outline: use “Image…” for pictures`;
+      this.slots[k]!.error = msg;
+      this.debug.error = { code: 'malformed-svg', message: msg, key: k };
+      this.setStatus(`Key ${keyName(k)}: ${msg}`, 'error');
+      this.onError?.(`Key ${keyName(k)} outline: ${msg}`);
+      this.renderKeys();
+      return;
+    }
     const c = await this.loadCore();
     const text = await file.text();
     // A user's outline replaces the demo's painted pictures (they belong to the demo's outlines).
     this.paint = null;
     const ok = this.setOutline(c, k, file.name, text);
     this.renderKeys();
+    if (ok) this.onUserChange?.();
     if (ok) await this.rebuild(true);
   }
 
@@ -313,15 +392,17 @@ export class DetailController {
     // Drawn over the view: in world units already, whatever the placement.
     if (ok) this.slots[k]!.source!.exact = true;
     this.renderKeys();
+    if (ok) this.onUserChange?.();
     if (ok) await this.rebuild(true);
   }
 
   async importImage(k: number, file: File): Promise<void> {
     try {
       const img = await loadImage(file);
-      this.slots[k]!.image = { name: file.name, image: img };
+      this.slots[k]!.image = { name: file.name, image: img, file };
       this.paint = null;
       this.renderKeys();
+      this.onUserChange?.();
       this.scheduleGrid(0);
     } catch (e) {
       this.setStatus(`Key ${keyName(k)} image “${file.name}”: ${e instanceof Error ? e.message : String(e)}`, 'error');
@@ -353,6 +434,10 @@ export class DetailController {
     const p = this.problem;
     this.layer.setDetail(d, p ? new Uint32Array(p.quads.flat()) : new Uint32Array(), p?.keys.length ?? 0);
     this.view.setStyle({ body: d === null });
+    for (const m of this.mirrors) {
+      m.layer.setDetail(d, p ? new Uint32Array(p.quads.flat()) : new Uint32Array(), p?.keys.length ?? 0);
+      m.view.setStyle({ body: d === null });
+    }
     this.debug.active = d !== null;
     document.body.dataset.detail = d ? 'on' : 'off';
   }
@@ -412,6 +497,7 @@ export class DetailController {
       this.debug.buildMs.push(ms);
       this.debug.error = null;
       for (const s of this.slots) s.error = null;
+      this.onError?.(null);
       this.setDetail(d);
       // Fit the view to the mesh path and the outlines.
       const all = placed.map((o) => ringsBox(o.rings)).reduce((a, b) => ({ minX: Math.min(a.minX, b.minX), minY: Math.min(a.minY, b.minY), maxX: Math.max(a.maxX, b.maxX), maxY: Math.max(a.maxY, b.maxY) }));

@@ -6,6 +6,7 @@ import type { Vec2 } from '../solver/problem';
 import type { ErrorWhere } from '../solver/protocol';
 import type { Box } from '../scene/shape';
 import { History } from './history';
+import { quadPickHint } from './messages';
 import * as M from './model';
 import type { Project } from './model';
 
@@ -57,6 +58,7 @@ class Pane {
     this.select = document.createElement('select');
     this.select.className = 'pane-key';
     this.select.title = 'Which key shape this pane shows';
+    this.select.setAttribute('aria-label', `Key shape in the ${side} pane`);
     this.select.addEventListener('change', () => {
       this.key = Number(this.select.value);
       editor.render();
@@ -86,6 +88,11 @@ class Pane {
     head.append(label, this.select, this.status, img, clear, this.fileInput);
     this.svg = document.createElementNS(SVGNS, 'svg');
     this.svg.classList.add('pane-svg');
+    // By keyboard: focus the pane, [ and ] pick a point, the arrows move it (Shift: further).
+    this.svg.setAttribute('tabindex', '0');
+    this.svg.setAttribute('role', 'application');
+    this.svg.setAttribute('aria-roledescription', 'editor pane');
+    this.svg.dataset.ownsKeys = '';
     this.callout = document.createElement('div');
     this.callout.className = 'callout';
     this.callout.hidden = true;
@@ -95,6 +102,7 @@ class Pane {
     this.root.append(head, body);
     host.appendChild(this.root);
     this.bindPointer();
+    this.bindKeys();
     body.addEventListener('dragover', (ev) => {
       ev.preventDefault();
       body.classList.add('drop');
@@ -123,6 +131,37 @@ class Pane {
     const { s, cx, cy } = this.editor.transform(this.size);
     const [w, h] = this.size;
     return [(px - w / 2) / s + cx, cy - (py - h / 2) / s];
+  }
+
+  /** [ ] select the previous/next point; arrows move it (a drag: live solves, a full one after). */
+  private bindKeys(): void {
+    let idle: ReturnType<typeof setTimeout> | null = null;
+    this.svg.addEventListener('keydown', (ev) => {
+      const ed = this.editor;
+      const n = M.nNodes(ed.project);
+      if (n === 0) return;
+      const cur = ed.selected && 'node' in ed.selected ? ed.selected.node : -1;
+      if (ev.key === '[' || ev.key === ']') {
+        ev.preventDefault();
+        ed.selected = { node: (cur + (ev.key === ']' ? 1 : n - 1) + (cur < 0 && ev.key === '[' ? 1 : 0)) % n };
+        ed.render();
+        return;
+      }
+      const d = { ArrowLeft: [-1, 0], ArrowRight: [1, 0], ArrowUp: [0, 1], ArrowDown: [0, -1] }[ev.key];
+      if (!d || cur < 0) return;
+      const v = ed.project.keys[this.key]![cur];
+      if (!v) return;
+      ev.preventDefault();
+      const box = ed.visibleBox();
+      const stepW = (ev.shiftKey ? 0.05 : 0.01) * Math.max(box.maxX - box.minX, box.maxY - box.minY);
+      if (!idle) ed.beginDrag();
+      else clearTimeout(idle);
+      ed.dragTo(this.key, cur, [v[0] + d[0]! * stepW, v[1] + d[1]! * stepW]);
+      idle = setTimeout(() => {
+        idle = null;
+        ed.endDrag();
+      }, 400);
+    });
   }
 
   private bindPointer(): void {
@@ -172,7 +211,10 @@ class Pane {
     this.svg.addEventListener('pointermove', (ev) => {
       if (!drag || ev.pointerId !== drag.id) return;
       const [px, py] = local(ev);
-      this.editor.dragTo(this.key, drag.node, this.toWorld(px, py));
+      // Kept inside the pane, so a point cannot be dragged out of sight.
+      const [w, h] = this.size;
+      const m = 6;
+      this.editor.dragTo(this.key, drag.node, this.toWorld(Math.max(m, Math.min(w - m, px)), Math.max(m, Math.min(h - m, py))));
     });
     const end = (ev: PointerEvent) => {
       if (!drag || ev.pointerId !== drag.id) return;
@@ -203,6 +245,8 @@ class Pane {
     this.status.dataset.missing = String(missing.length);
     const [w, h] = this.size;
     this.svg.setAttribute('viewBox', `0 0 ${w} ${h}`);
+    const sel = ed.selected && 'node' in ed.selected ? `, point ${ed.selected.node + 1} selected` : '';
+    this.svg.setAttribute('aria-label', `${this.side === 'source' ? 'Source' : 'Target'} pane, key ${M.keyName(this.key)}: ${key.length} points${sel}. [ and ] pick a point, the arrow keys move it.`);
     const parts: SVGElement[] = [];
     const bg = ed.backgrounds.get(this.key);
     if (bg) {
@@ -235,7 +279,9 @@ class Pane {
       }
     lens.sort((a, b) => a - b);
     const edgePx = lens.length ? lens[Math.floor(lens.length / 2)]! * this.editor.transform(this.size).s : 100;
-    const r = Math.max(3.5, Math.min(8, edgePx / 5));
+    // Points shrink with the mesh (a refined mesh stays visible between them).
+    const r = Math.max(1.6, Math.min(8, edgePx / 6));
+    this.svg.style.setProperty('--dot-stroke', `${Math.max(0.8, Math.min(2, r / 2.5)).toFixed(2)}px`);
     const showNum = edgePx >= 26;
     this.svg.style.setProperty('--num-size', `${edgePx >= 40 ? 15 : 12}px`);
     key.forEach((v, n) => {
@@ -247,7 +293,7 @@ class Pane {
       if (pins.has(n)) cls.push('pinned');
       if (errHere && err!.node === n) cls.push('bad');
       const g = el('g', { class: cls.join(' '), 'data-node': n, transform: `translate(${x.toFixed(1)},${y.toFixed(1)})` });
-      g.append(el('circle', { r: Math.max(9, 2 * r), class: 'hit' }));
+      g.append(el('circle', { r: Math.max(Math.min(9, edgePx / 2), 2 * r), class: 'hit' }));
       g.append(pins.has(n) ? el('rect', { x: -r, y: -r, width: 2 * r, height: 2 * r, class: 'dot' }) : el('circle', { r, class: 'dot' }));
       if (showNum || cls.length > 1) {
         const t = el('text', { x: r + 2, y: -r - 1, class: 'num' });
@@ -310,8 +356,15 @@ export class Editor {
   newKey: () => { at: number; shape: Vec2[] } | null = () => null;
   onMessage: (text: string) => void = () => {};
 
+  /** The next step while the mesh is being built (neutral; red is for real errors). */
+  private readonly hint: HTMLElement;
+
   constructor(readonly root: HTMLElement) {
     this.toolbar = root.querySelector<HTMLElement>('.editor-tools')!;
+    this.hint = document.createElement('p');
+    this.hint.className = 'editor-hint';
+    this.hint.setAttribute('role', 'status');
+    this.toolbar.after(this.hint);
     const panesHost = root.querySelector<HTMLElement>('.editor-panes')!;
     this.panes = [new Pane(this, 'source', panesHost, 0), new Pane(this, 'target', panesHost, 1)];
     this.bindToolbar();
@@ -466,6 +519,10 @@ export class Editor {
     const redo = this.toolbar.querySelector<HTMLButtonElement>('[data-act=redo]');
     if (undo) undo.disabled = !this.history.canUndo;
     if (redo) redo.disabled = !this.history.canRedo;
+    const next = M.toProblem(this.project);
+    const hint = (this.tool === 'quad' ? quadPickHint(this.quadPick) : null) ?? (M.isIncomplete(next) ? next.message : '');
+    this.hint.textContent = hint;
+    this.hint.hidden = !hint;
     const info = this.toolbar.querySelector<HTMLElement>('.editor-info');
     if (info) {
       info.textContent = `${M.nNodes(this.project)} points · ${this.project.quads.length} quads · ${this.project.keys.length} keys` +
