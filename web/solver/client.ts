@@ -152,6 +152,17 @@ export class SolverClient {
     return toResult(r);
   }
 
+  /**
+   * Read a surface file in the worker (the page never runs the parser, so a hostile file
+   * cannot freeze it); rejects with the core's error (`malformed-surface`, `too-large`, …).
+   * Waits behind a solve in flight. The bytes are copied.
+   */
+  async parseSurface(bytes: Uint8Array, format: string): Promise<{ positions: Float64Array; triangles: Uint32Array }> {
+    const r = await this.request({ type: 'parseSurface', id: this.nextId++, bytes, format });
+    if (r.type !== 'surface') throw new Error(`unexpected reply ${r.type}`);
+    return { positions: r.positions, triangles: r.triangles };
+  }
+
   /** Diagnostics: make the worker crash (it is restarted; requests in flight reject). */
   crashForTest(): void {
     this.worker.postMessage({ type: 'crash', id: this.nextId++ } satisfies Request);

@@ -37,6 +37,8 @@ export type Request =
   | { type: 'validate'; id: number; problem: Problem; options: SolveOptions }
   | SolveRequest
   | { type: 'baseline'; id: number; problem: Problem; options: SolveOptions; which: 'linear' | 'arap' }
+  /** Read a fine surface file (`obj`, `ply`, `gltf`, `glb`) off the page's thread: the core's `parseSurface`. */
+  | { type: 'parseSurface'; id: number; bytes: Uint8Array; format: string }
   /** Diagnostics: the worker throws outside any handler, as a crash would (tests use it). */
   | { type: 'crash'; id: number };
 
@@ -131,6 +133,8 @@ export type Response =
   | ({ type: 'progress'; id: number } & ProgressInfo)
   | ({ type: 'level'; id: number } & LevelInfo)
   | ({ type: 'result'; id: number } & PathResult)
+  /** A parsed surface: x, y, z per vertex and three vertex indices per triangle (transferred). */
+  | { type: 'surface'; id: number; positions: Float64Array; triangles: Uint32Array }
   | ({
       type: 'error';
       /** The request that failed, or `null` for a failure not tied to one (e.g. init). */

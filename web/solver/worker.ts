@@ -139,6 +139,19 @@ function handle(req: Request): void {
       sendResult(req.id, collect(r, req.which, performance.now() - t0));
       return;
     }
+    case 'parseSurface': {
+      const s = core.parseSurface(req.bytes, req.format);
+      let positions: Float64Array;
+      let triangles: Uint32Array;
+      try {
+        positions = s.positions();
+        triangles = s.triangles();
+      } finally {
+        s.free();
+      }
+      post({ type: 'surface', id: req.id, positions, triangles }, [positions.buffer as ArrayBuffer, triangles.buffer as ArrayBuffer]);
+      return;
+    }
     case 'crash':
       setTimeout(() => {
         throw new Error('simulated worker crash');

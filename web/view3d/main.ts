@@ -458,7 +458,8 @@ async function loadDemo(d: Demo3): Promise<void> {
     } catch (e) {
       throw new Problem3Error(`${d.id}.json: ${e instanceof Error ? e.message : String(e)}`);
     }
-    const surfaces = bufs.map((b, i) => parseNamed(new Uint8Array(b), d.surfaces[i]!.name, d.surfaces[i]!.format));
+    const surfaces = await Promise.all(bufs.map((b, i) => parseNamed(new Uint8Array(b), d.surfaces[i]!.name, d.surfaces[i]!.format)));
+    if (gen !== loadGen) return;
     debug.timings.loadMs = performance.now() - t0;
     await setLoaded({ id: d.id, label: d.label, problem, surfaces, names: d.surfaces.map((s) => s.name) });
   } catch (e) {
@@ -466,9 +467,10 @@ async function loadDemo(d: Demo3): Promise<void> {
   }
 }
 
-function parseNamed(bytes: Uint8Array, name: string, format: S.SurfaceFormat): S.Mesh3 {
+/** Parse a surface file in the solver worker (never on the page's thread). */
+async function parseNamed(bytes: Uint8Array, name: string, format: S.SurfaceFormat): Promise<S.Mesh3> {
   try {
-    return S.parseSurface(bytes, format);
+    return await client.parseSurface(bytes, format);
   } catch (e) {
     // Keep the core's code (malformed-surface, empty-surface, …); the name says which file.
     const code = (e as { code?: unknown } | null)?.code;
@@ -495,7 +497,7 @@ async function openFiles(files: File[]): Promise<void> {
       }
     }
     const surfaces: S.Mesh3[] = [];
-    for (const f of surf) surfaces.push(parseNamed(new Uint8Array(await f.arrayBuffer()), f.name, S.formatOf(f.name)!));
+    for (const f of surf) surfaces.push(await parseNamed(new Uint8Array(await f.arrayBuffer()), f.name, S.formatOf(f.name)!));
     if (gen !== loadGen) return;
     if (problem && surfaces.length && surfaces.length !== problem.keys.length)
       throw new Problem3Error(`${surfaces.length} surface files for ${problem.keys.length} keys: give one per key (or none)`);

@@ -1,6 +1,7 @@
 // The core's fine-surface API (src/wasm_surface.rs) on the page's own wasm instance:
-// parsing OBJ/PLY/glTF surfaces, building the elevation maps over the shell patches and
-// rebuilding the detailed surface of a frame. The math is the core's; this file only
+// building the elevation maps over the shell patches and rebuilding the detailed surface
+// of a frame. Surface files are parsed in the solver worker (`SolverClient.parseSurface`),
+// so that a hostile file cannot freeze the page. The math is the core's; this file only
 // loads the module and converts arrays.
 import init, * as core from '../pkg/morph_core.js';
 import wasmUrl from '../pkg/morph_core_bg.wasm?url';
@@ -34,16 +35,6 @@ export function errorText(e: unknown): string {
   const o = (typeof e === 'object' && e !== null ? e : {}) as Record<string, unknown>;
   const msg = e instanceof Error ? e.message : String(e);
   return typeof o.code === 'string' && o.code !== 'internal' ? `${msg} (${o.code})` : msg;
-}
-
-/** Parse a surface file with the core; throws the core's error. */
-export function parseSurface(bytes: Uint8Array, format: SurfaceFormat): Mesh3 {
-  const s = core.parseSurface(bytes, format);
-  try {
-    return { positions: s.positions(), triangles: s.triangles() };
-  } finally {
-    s.free();
-  }
 }
 
 /**

@@ -500,7 +500,9 @@ class MorphImpl implements Morph {
       (e: unknown) => {
         this.inFlight--;
         if (this.isDisposed || isSolverError(e, 'disposed')) throw new MorphError('the widget was disposed', 'disposed');
-        if (isSolverError(e, 'superseded') || isSolverError(e, 'cancelled') || gen !== this.generation) {
+        // Only a replaced request is silent: the widget never cancels, so any other error
+        // (`cancelled` included) is a real failure and is shown.
+        if (isSolverError(e, 'superseded') || gen !== this.generation) {
           throw new MorphError('a newer load or solve replaced this one', 'superseded');
         }
         this.setStatus(null);

@@ -45,8 +45,21 @@ pub enum MorphError {
     BadOption(String),
     /// No start path without a collapsed or inverted element could be made.
     NoValidStart(String),
-    /// The solve was cancelled by the caller.
+    /// The solve was cancelled by the caller (its progress callback returned false), and
+    /// only then: every internal failure has its own error below.
     Cancelled,
+    /// The path energy or its gradient became NaN or infinite during the solve (e.g. an
+    /// overflow with a huge Young's modulus): `message` says where.
+    UndefinedEnergy(String),
+    /// The sparse Cholesky factorisation could not be set up (out of memory, or an index
+    /// overflow of the symbolic analysis).
+    FactorizationFailed(String),
+    /// The estimated solve work or memory (unknowns × factor fill) is beyond the limit:
+    /// `message` gives the estimate and the limit.
+    WorkTooLarge(String),
+    /// A JavaScript argument of the wrong type or value at the wasm boundary: `name` is
+    /// the parameter.
+    BadArgument { name: String, message: String },
     /// SVG path data that does not parse: `pos` is the byte offset (the character offset
     /// for ASCII data) where parsing failed.
     MalformedSvgPath { pos: usize, message: String },
@@ -63,8 +76,9 @@ pub enum MorphError {
     KeyCountMismatch { what: String, expected: usize, found: usize },
     /// An array of the wrong length (`what`) at an API boundary.
     LengthMismatch { what: String, expected: usize, found: usize },
-    /// A triangle surface file (`format`: obj, ply, gltf, glb) that does not parse: at
-    /// `line` (text formats, 1-based) or byte offset `byte` (binary data), where known.
+    /// A triangle surface file (`format`: obj, ply, gltf, glb; empty for a surface given as
+    /// arrays) that does not parse: at `line` (text formats, 1-based) or byte offset `byte`
+    /// (0-based), where known.
     MalformedSurface { format: String, line: Option<usize>, byte: Option<usize>, message: String },
     /// A valid surface file using a feature this reader does not support.
     UnsupportedSurface { format: String, message: String },
@@ -101,6 +115,10 @@ impl MorphError {
             BadOption(_) => "bad-option",
             NoValidStart(_) => "no-valid-start",
             Cancelled => "cancelled",
+            UndefinedEnergy(_) => "undefined-energy",
+            FactorizationFailed(_) => "factorization-failed",
+            WorkTooLarge(_) => "work-too-large",
+            BadArgument { .. } => "bad-argument",
             MalformedSvgPath { .. } => "malformed-svg-path",
             EmptyOutline { .. } => "empty-outline",
             DegenerateOutline { .. } => "degenerate-outline",
@@ -199,6 +217,10 @@ impl fmt::Display for MorphError {
             BadOption(m) => write!(f, "bad option: {m}"),
             NoValidStart(m) => write!(f, "no valid start path: {m}"),
             Cancelled => write!(f, "cancelled"),
+            UndefinedEnergy(m) => write!(f, "the path energy is undefined (NaN or infinite): {m}"),
+            FactorizationFailed(m) => write!(f, "the sparse factorisation failed: {m}"),
+            WorkTooLarge(m) => write!(f, "the solve would be too large: {m}"),
+            BadArgument { name, message } => write!(f, "argument `{name}`: {message}"),
             MalformedSvgPath { pos, message } => write!(f, "malformed SVG path data at position {pos}: {message}"),
             EmptyOutline { key: Some(k) } => write!(f, "the outline of key {k} is empty"),
             EmptyOutline { key: None } => write!(f, "the outline is empty"),
@@ -211,11 +233,15 @@ impl fmt::Display for MorphError {
             }
             KeyCountMismatch { what, expected, found } => write!(f, "{found} {what}, expected {expected}"),
             LengthMismatch { what, expected, found } => write!(f, "{what} has length {found}, expected {expected}"),
-            MalformedSurface { format, line, byte, message } => match (line, byte) {
-                (Some(l), _) => write!(f, "malformed {format} surface at line {l}: {message}"),
-                (None, Some(b)) => write!(f, "malformed {format} surface at byte {b}: {message}"),
-                (None, None) => write!(f, "malformed {format} surface: {message}"),
-            },
+            MalformedSurface { format, line, byte, message } => {
+                // An empty `format`: a surface given as arrays, not a file.
+                let sp = if format.is_empty() { "" } else { " " };
+                match (line, byte) {
+                    (Some(l), _) => write!(f, "malformed {format}{sp}surface at line {l}: {message}"),
+                    (None, Some(b)) => write!(f, "malformed {format}{sp}surface at byte {b}: {message}"),
+                    (None, None) => write!(f, "malformed {format}{sp}surface: {message}"),
+                }
+            }
             UnsupportedSurface { format, message } => write!(f, "unsupported {format} surface: {message}"),
             EmptySurface { key: Some(k) } => write!(f, "the surface of key {k} has no triangle"),
             EmptySurface { key: None } => write!(f, "the surface has no triangle"),

@@ -13,6 +13,13 @@ pub struct Material {
     pub poisson: f64,
 }
 
+/// Largest accepted Young's modulus: with |coordinates| ≤ 1e30 the energy (∝ E·L²), its
+/// gradient and Hessian stay finite.
+pub const MAX_YOUNG: f64 = 1e100;
+/// Smallest accepted Young's modulus: below, energies underflow into the subnormals and
+/// every path would look converged.
+pub const MIN_YOUNG: f64 = 1e-300;
+
 impl Default for Material {
     fn default() -> Self {
         Material { young: 1.0, poisson: 0.3 }
@@ -20,10 +27,16 @@ impl Default for Material {
 }
 
 impl Material {
-    /// A validated material.
+    /// A validated material: E in [[`MIN_YOUNG`], [`MAX_YOUNG`]], ν in (−1, ½).
     pub fn new(young: f64, poisson: f64) -> Result<Self, MorphError> {
         if !young.is_finite() || young <= 0.0 {
             return Err(MorphError::BadMaterial(format!("Young's modulus must be > 0, got {young}")));
+        }
+        if !(MIN_YOUNG..=MAX_YOUNG).contains(&young) {
+            return Err(MorphError::BadMaterial(format!(
+                "Young's modulus {young:e} is outside [{MIN_YOUNG:e}, {MAX_YOUNG:e}]: the path energy and its \
+                 derivatives would overflow or underflow (the optimal path does not depend on E; use E = 1)"
+            )));
         }
         if !poisson.is_finite() || poisson <= -1.0 || poisson >= 0.5 {
             return Err(MorphError::BadMaterial(format!("Poisson's ratio must lie in (-1, 0.5), got {poisson}")));

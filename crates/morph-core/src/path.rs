@@ -377,11 +377,23 @@ pub fn solve(
     apply_centroid_gauge(mesh, &mut path, &problem.keys, steps, &problem.pins);
     let step_energy = step_energies_or_inf(mesh, lam, mu, &path.coords, path.n_frames);
     // Converged: every level that led to the returned path passed its test.
-    let converged =
+    let levels_converged =
         reports[first_used..].iter().all(|r| matches!(r.stop, StopReason::Converged | StopReason::NoUnknowns));
-    if !converged {
+    // No false success: every reported number finite and every frame valid (a step's
+    // energy is finite only when its reference frame has no collapsed or inverted element).
+    let finite = step_energy.iter().all(|e| e.is_finite())
+        && reports[first_used..].iter().all(|r| r.energy.is_finite() && r.gradient_norm.is_finite());
+    if !levels_converged {
         notes.push("some level did not reach its convergence test; the path is the best found".into());
     }
+    if !finite {
+        notes.push(
+            "the path has a collapsed or inverted frame, or a non-finite energy or gradient norm: it is not a valid \
+             morph"
+                .into(),
+        );
+    }
+    let converged = levels_converged && finite;
     let report = SolveReport { method: opts.method, init, levels: reports, converged, total_ms: now_ms() - t0, notes };
     Ok(Solution { energy: step_energy.iter().sum(), step_energy, path, report })
 }
@@ -435,8 +447,9 @@ fn run_levels(
         let frames = path.n_frames;
         let mut obj = Objective::new(mesh, lam, mu, frames, &fm, std::mem::take(&mut path.coords));
         let mut factorizations = 0;
+        let mut user_cancelled = false;
         let mut cb = |it: &IterInfo| {
-            progress(&Progress {
+            let go = progress(&Progress {
                 level: first + li,
                 n_levels,
                 steps: s,
@@ -445,20 +458,22 @@ fn run_levels(
                 energy: it.energy,
                 gradient_norm: it.gradient_norm,
                 level_path: None,
-            })
+            });
+            user_cancelled |= !go;
+            go
         };
-        let outcome = match opts.method {
-            Method::Newton => {
-                let pattern = HessianPattern::new(mesh, frames, &fm);
-                newton::minimize(&mut obj, &pattern, &newton_settings, &mut factorizations, &mut cb)
+        let pattern = (opts.method == Method::Newton).then(|| HessianPattern::new(mesh, frames, &fm));
+        let outcome = match (opts.method, &pattern) {
+            (Method::Newton, Some(pattern)) => {
+                newton::minimize(&mut obj, pattern, &newton_settings, &mut factorizations, &mut cb)
             }
-            Method::Lbfgs => lbfgs::minimize(&mut obj, &opts.first_order, &mut cb),
-            Method::Gradient => gradient::minimize(&mut obj, &opts.first_order, &mut cb),
+            (Method::Lbfgs, _) => lbfgs::minimize(&mut obj, &opts.first_order, &mut cb),
+            _ => gradient::minimize(&mut obj, &opts.first_order, &mut cb),
+        };
+        let Some(outcome) = outcome else {
+            return Err(if user_cancelled { MorphError::Cancelled } else { failure(&mut obj, pattern.as_ref(), s) });
         };
         path.coords = obj.coords;
-        let Some(outcome) = outcome else {
-            return Err(MorphError::Cancelled);
-        };
         reports.push(LevelReport {
             steps: s,
             frames,
@@ -491,6 +506,35 @@ fn run_levels(
     Ok((path, reports, false))
 }
 
+/// Why an optimiser stopped without a result when the caller did not cancel: U, ∇U or
+/// (Newton, `pattern`) the Hessian undefined at its last point (`UndefinedEnergy`), else
+/// Newton's factorisation could not be set up (`FactorizationFailed`, its only other
+/// failure).
+fn failure(obj: &mut Objective, pattern: Option<&HessianPattern>, steps: usize) -> MorphError {
+    let x = obj.unknowns();
+    let mut g = vec![0.0; x.len()];
+    let undefined = |what: &str| {
+        MorphError::UndefinedEnergy(format!(
+            "at {steps} steps per key segment, {what} is NaN or infinite (an element collapsed, or its numbers \
+             overflowed or underflowed: coordinates very large or very small?)"
+        ))
+    };
+    if obj.gradient(&x, &mut g).is_none() {
+        return undefined("U or its gradient");
+    }
+    if let Some(p) = pattern {
+        let mut values = vec![0.0; p.row_idx.len()];
+        if obj.hessian(p, &x, &mut g, &mut values).is_none() {
+            return undefined("the Hessian of U");
+        }
+    }
+    MorphError::FactorizationFailed(format!(
+        "at {steps} steps per key segment, with {} unknowns: the sparse Cholesky factorisation could not be set up \
+         (out of memory?)",
+        x.len()
+    ))
+}
+
 /// A baseline path (linear blend or ARAP) with its energy under the same functional.
 pub fn baseline(problem: &Problem, which: Init, steps: Option<usize>) -> Result<Solution, MorphError> {
     let t0 = now_ms();
@@ -510,7 +554,8 @@ pub fn baseline(problem: &Problem, which: Init, steps: Option<usize>) -> Result<
     let (lam, mu) = problem.material.lame(problem.mesh.kind);
     let mut notes = Vec::new();
     let step_energy = step_energies_or_inf(&problem.mesh, lam, mu, &path.coords, path.n_frames);
-    if step_energy.iter().any(|e| !e.is_finite()) {
+    let finite = step_energy.iter().all(|e| e.is_finite());
+    if !finite {
         notes.push("a frame has a collapsed or inverted element: its energy is infinite".into());
     }
     let energy = step_energy.iter().sum();
@@ -518,7 +563,8 @@ pub fn baseline(problem: &Problem, which: Init, steps: Option<usize>) -> Result<
         method: Method::Newton,
         init: which,
         levels: Vec::new(),
-        converged: true,
+        // A baseline is not optimised: "converged" says only that it is a valid path.
+        converged: finite,
         total_ms: now_ms() - t0,
         notes,
     };

@@ -34,7 +34,9 @@
 //!    `SelfIntersectingQuad` (whatever the sign of the area); shoelace area
 //!    A < −tol → `ClockwiseQuad`; A ≤ tol, or det J ≤ tol/4 at one of the 2×2 Gauss points
 //!    (±1/√3, ±1/√3) → `DegenerateQuad`, where tol = [`AREA_TOL`]·d² and d is the diagonal
-//!    of the key's bounding box. (det J of a parallelogram is A/4, so both thresholds are
+//!    of the quad's own bounding box (so a stray node far away is blamed on its own quads).
+//!    Shell quads: mid-surface area ≤ tol → `DegenerateQuad`, brick det J ≤ AREA_TOL·d³ →
+//!    `InvertedShell`. Node, quad and key numbers in messages are 0-based. (det J of a parallelogram is A/4, so both thresholds are
 //!    the same relative size.) Non-convex quads whose det J is positive at the Gauss
 //!    points are accepted.
 //!
@@ -407,7 +409,6 @@ pub fn validate_config(mesh: &Mesh, x: &[f64], key: usize) -> Result<(), MorphEr
         }
         return Err(MorphError::NodeCountMismatch { key, expected: n, found: x.len() / 2 });
     }
-    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
     for (a, p) in x.chunks_exact(2).enumerate() {
         if !p[0].is_finite() || !p[1].is_finite() {
             return Err(MorphError::NonFiniteCoordinate { key, node: a });
@@ -415,17 +416,14 @@ pub fn validate_config(mesh: &Mesh, x: &[f64], key: usize) -> Result<(), MorphEr
         if p[0].abs() > MAX_COORD || p[1].abs() > MAX_COORD {
             return Err(MorphError::TooLarge(format!("node {a} of key {key} has a coordinate beyond ±{MAX_COORD:e}")));
         }
-        for k in 0..2 {
-            lo[k] = lo[k].min(p[k]);
-            hi[k] = hi[k].max(p[k]);
-        }
     }
-    let diag2 = if n == 0 { 0.0 } else { (hi[0] - lo[0]).powi(2) + (hi[1] - lo[1]).powi(2) };
-    let tol = AREA_TOL * diag2;
     for (q, quad) in mesh.quads.iter().enumerate() {
         if let Some(&node) = quad.iter().find(|&&a| a >= n) {
             return Err(MorphError::IndexOutOfRange { quad: q, node, n_nodes: n });
         }
+        // Relative to the quad's own size: a stray node far away makes its own quads
+        // degenerate, not the others.
+        let tol = AREA_TOL * quad_diagonal(x, 2, 2, quad).powi(2);
         let p = quad.map(|a| [x[2 * a], x[2 * a + 1]]);
         match classify_quad(&p, tol) {
             QuadShape::Valid => {}
@@ -438,9 +436,10 @@ pub fn validate_config(mesh: &Mesh, x: &[f64], key: usize) -> Result<(), MorphEr
 }
 
 /// [`validate_config`] for a shell configuration (x, y, z, dx, dy, dz per node): length,
-/// finite and bounded coordinates, then each quad's brick (top and bottom x ± d) must have
-/// det J > [`AREA_TOL`]·d³ at its 2×2×2 Gauss points (d: the bounding-box diagonal of the
-/// positions), else `InvertedShell`.
+/// finite and bounded coordinates, then quad by quad (d: the bounding-box diagonal of the
+/// quad's four positions): mid-surface area > [`AREA_TOL`]·d², else `DegenerateQuad` (a quad
+/// collapsed to a point or a segment, whatever its directors); the brick (top and bottom
+/// x ± d) must have det J > [`AREA_TOL`]·d³ at its 2×2×2 Gauss points, else `InvertedShell`.
 fn validate_shell_config(mesh: &Mesh, x: &[f64], key: usize) -> Result<(), MorphError> {
     let n = mesh.n_nodes;
     if x.len() != 6 * n {
@@ -454,19 +453,36 @@ fn validate_shell_config(mesh: &Mesh, x: &[f64], key: usize) -> Result<(), Morph
             return Err(MorphError::TooLarge(format!("node {a} of key {key} has a coordinate beyond ±{MAX_COORD:e}")));
         }
     }
-    let tol = AREA_TOL * bbox_diagonal(x, 6, 3).powi(3);
     let mut e = [0.0; 24];
     for (q, quad) in mesh.quads.iter().enumerate() {
         if let Some(&node) = quad.iter().find(|&&a| a >= n) {
             return Err(MorphError::IndexOutOfRange { quad: q, node, n_nodes: n });
         }
         mesh.gather(x, q, &mut e);
+        let d = quad_diagonal(x, 6, 3, quad);
+        let area = crate::shell::element::mid_surface_area(&e);
+        if area.partial_cmp(&(AREA_TOL * d * d)) != Some(std::cmp::Ordering::Greater) {
+            return Err(MorphError::DegenerateQuad { key, quad: q });
+        }
         let det = crate::shell::element::min_gauss_det(&e);
-        if det.partial_cmp(&tol) != Some(std::cmp::Ordering::Greater) {
+        if det.partial_cmp(&(AREA_TOL * d.powi(3))) != Some(std::cmp::Ordering::Greater) {
             return Err(MorphError::InvertedShell { key, quad: q });
         }
     }
     Ok(())
+}
+
+/// Diagonal of the bounding box of one quad's corners (the first `dim` of each node's
+/// `stride` values).
+fn quad_diagonal(x: &[f64], stride: usize, dim: usize, quad: &[usize; 4]) -> f64 {
+    let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
+    for &a in quad {
+        for k in 0..dim {
+            lo[k] = lo[k].min(x[stride * a + k]);
+            hi[k] = hi[k].max(x[stride * a + k]);
+        }
+    }
+    (0..dim).map(|k| (hi[k] - lo[k]).powi(2)).sum::<f64>().sqrt()
 }
 
 /// Diagonal of the bounding box of the first `dim` of every `stride` values of `x`.
@@ -784,11 +800,22 @@ pub(crate) fn check_header(text: &str, format: &str) -> Result<(), MorphError> {
         format: Option<serde_json::Value>,
         version: Option<serde_json::Value>,
     }
-    let h: Header = serde_json::from_str(text).map_err(json_error)?;
-    // serde's derived structs also read arrays (fields by position): allow objects only.
+    // serde's derived structs also read arrays (fields by position): allow objects only,
+    // and name what the top level is instead.
     if !text.trim_start().starts_with('{') {
-        return Err(MorphError::MalformedJson("expected a JSON object at the top level".into()));
+        let what = match serde_json::from_str::<IgnoredAny>(text) {
+            Err(e) => return Err(json_error(e)),
+            Ok(_) => match text.trim_start().as_bytes().first() {
+                Some(b'[') => "an array",
+                Some(b'"') => "a string",
+                Some(b't' | b'f') => "a boolean",
+                Some(b'n') => "null",
+                _ => "a number",
+            },
+        };
+        return Err(MorphError::MalformedJson(format!("expected a JSON object at the top level, got {what}")));
     }
+    let h: Header = serde_json::from_str(text).map_err(json_error)?;
     match &h.format {
         Some(serde_json::Value::String(s)) if s == format => {}
         Some(other) => {

@@ -3,6 +3,13 @@
 //! `Float64Array` (key-major, then node, then x/y); results come back the same way.
 //! Errors are thrown as JS `Error`s carrying `code` (see [`MorphError::code`]) and, where
 //! known, `quad`, `node` and `key`.
+//!
+//! Every argument is checked here before it is copied or used (see [`args`]): JS types
+//! (a typed array of the right kind, a string, a function, an integral number), lengths
+//! against the problem limits before the copy into wasm memory, sums of counts without
+//! overflow, indices ≥ 0 and in range. A bad argument throws `bad-argument` (with the
+//! parameter's name), `too-large` or `length-mismatch`; nothing traps, so the instance
+//! keeps working after any error.
 
 use crate::element::ElementKind;
 use crate::error::MorphError;
@@ -15,6 +22,7 @@ use crate::Material;
 use js_sys::{Float64Array, Function, Uint32Array, Uint8Array};
 use serde::Deserialize;
 use wasm_bindgen::prelude::*;
+use wasm_bindgen::JsCast;
 
 /// The crate version, to check the module loaded.
 #[wasm_bindgen]
@@ -54,27 +62,157 @@ pub(crate) fn js_error(e: &MorphError) -> JsValue {
     err.into()
 }
 
-fn parse(
-    quads: &Uint32Array,
-    keys: &Float64Array,
-    n_keys: u32,
-    options: &str,
-) -> Result<(Problem, Options), MorphError> {
-    let opts: Options = if options.trim().is_empty() {
-        Options::default()
-    } else {
-        serde_json::from_str(options).map_err(|e| MorphError::BadOption(e.to_string()))?
-    };
-    let q = quads.to_vec();
-    if !q.len().is_multiple_of(4) {
-        return Err(MorphError::MalformedJson(format!("quads has {} indices, not a multiple of 4", q.len())));
+/// Argument checks at the boundary: each takes the raw JS value and its parameter name.
+pub(crate) mod args {
+    use crate::error::MorphError;
+    use js_sys::{Float64Array, Function, JsString, Uint32Array};
+    use wasm_bindgen::{JsCast, JsValue};
+
+    pub(crate) fn bad(name: &str, message: impl Into<String>) -> MorphError {
+        MorphError::BadArgument { name: name.into(), message: message.into() }
     }
-    let quads: Vec<[usize; 4]> =
-        q.chunks(4).map(|c| [c[0] as usize, c[1] as usize, c[2] as usize, c[3] as usize]).collect();
-    let flat = keys.to_vec();
-    let n_keys = n_keys as usize;
-    if n_keys == 0 || !flat.len().is_multiple_of(n_keys) {
+
+    /// `typeof v`, or the constructor's name for typed arrays and arrays.
+    fn kind(v: &JsValue) -> String {
+        if v.is_null() {
+            return "null".into();
+        }
+        if js_sys::Array::is_array(v) {
+            return "an Array".into();
+        }
+        v.js_typeof().as_string().unwrap_or_default()
+    }
+
+    fn check_len(name: &str, len: usize, max: usize) -> Result<(), MorphError> {
+        if len > max {
+            return Err(MorphError::TooLarge(format!("`{name}` has {len} values, the limit is {max}")));
+        }
+        Ok(())
+    }
+
+    /// A `Uint32Array` of at most `max` values, copied.
+    pub(crate) fn u32s(v: &JsValue, name: &str, max: usize) -> Result<Vec<u32>, MorphError> {
+        let a =
+            v.dyn_ref::<Uint32Array>().ok_or_else(|| bad(name, format!("expected a Uint32Array, got {}", kind(v))))?;
+        check_len(name, a.length() as usize, max)?;
+        Ok(a.to_vec())
+    }
+
+    /// A `Float64Array` of at most `max` values, copied.
+    pub(crate) fn f64s(v: &JsValue, name: &str, max: usize) -> Result<Vec<f64>, MorphError> {
+        let a = v
+            .dyn_ref::<Float64Array>()
+            .ok_or_else(|| bad(name, format!("expected a Float64Array, got {}", kind(v))))?;
+        check_len(name, a.length() as usize, max)?;
+        Ok(a.to_vec())
+    }
+
+    /// A `Uint8Array` of at most `max` bytes, copied.
+    pub(crate) fn bytes(v: &JsValue, name: &str, max: usize) -> Result<Vec<u8>, MorphError> {
+        let a = v
+            .dyn_ref::<js_sys::Uint8Array>()
+            .ok_or_else(|| bad(name, format!("expected a Uint8Array, got {}", kind(v))))?;
+        if a.length() as usize > max {
+            return Err(MorphError::TooLarge(format!("`{name}` has {} bytes, the limit is {max}", a.length())));
+        }
+        Ok(a.to_vec())
+    }
+
+    /// A string of at most `max` bytes (UTF-8); `undefined`/`null` is `""` when `optional`.
+    pub(crate) fn text(v: &JsValue, name: &str, max: usize, optional: bool) -> Result<String, MorphError> {
+        if optional && (v.is_undefined() || v.is_null()) {
+            return Ok(String::new());
+        }
+        let s = v.dyn_ref::<JsString>().ok_or_else(|| bad(name, format!("expected a string, got {}", kind(v))))?;
+        // UTF-16 units: a UTF-8 byte count is at least this.
+        if s.length() as usize > max {
+            return Err(MorphError::TooLarge(format!("`{name}` has {} characters, the limit is {max}", s.length())));
+        }
+        let s = v.as_string().unwrap_or_default();
+        if s.len() > max {
+            return Err(MorphError::TooLarge(format!("`{name}` has {} bytes, the limit is {max}", s.len())));
+        }
+        Ok(s)
+    }
+
+    /// An optional callback: `undefined`/`null` or a function.
+    pub(crate) fn callback(v: Option<&JsValue>, name: &str) -> Result<Option<Function>, MorphError> {
+        match v {
+            None => Ok(None),
+            Some(v) if v.is_undefined() || v.is_null() => Ok(None),
+            Some(v) => match v.dyn_ref::<Function>() {
+                Some(f) => Ok(Some(f.clone())),
+                None => Err(bad(name, format!("expected a function, got {}", kind(v)))),
+            },
+        }
+    }
+
+    /// A whole number in `min..=max` (a JS number: NaN, ±∞, fractions and negatives are
+    /// refused, not wrapped as `>>> 0` would).
+    pub(crate) fn whole(v: f64, name: &str, min: usize, max: usize) -> Result<usize, MorphError> {
+        if !(v.is_finite() && v.fract() == 0.0 && v >= min as f64 && v <= max as f64) {
+            return Err(bad(name, format!("expected a whole number in {min}..={max}, got {v}")));
+        }
+        Ok(v as usize)
+    }
+
+    /// A 0-based index below `n` (`what` names the items for the message).
+    pub(crate) fn index(v: f64, name: &str, n: usize, what: &str) -> Result<usize, MorphError> {
+        if !(v.is_finite() && v.fract() == 0.0 && v >= 0.0 && v < n as f64) {
+            return Err(bad(name, format!("{what} {v} is out of range (0-based; there are {n})")));
+        }
+        Ok(v as usize)
+    }
+
+    /// Quads as four node indices each (a multiple of 4 values).
+    pub(crate) fn quads(q: &[u32], name: &str) -> Result<Vec<[usize; 4]>, MorphError> {
+        if !q.len().is_multiple_of(4) {
+            return Err(MorphError::LengthMismatch { what: name.into(), expected: q.len() / 4 * 4, found: q.len() });
+        }
+        Ok(q.chunks_exact(4).map(|c| [c[0] as usize, c[1] as usize, c[2] as usize, c[3] as usize]).collect())
+    }
+
+    /// The sum of `counts` as u64 (no wrap on wasm32), then as usize if at most `max`.
+    pub(crate) fn sum(counts: &[u32], name: &str, max: usize) -> Result<usize, MorphError> {
+        let s: u64 = counts.iter().map(|&c| c as u64).sum();
+        if s > max as u64 {
+            return Err(MorphError::TooLarge(format!("the entries of `{name}` add up to {s}, the limit is {max}")));
+        }
+        Ok(s as usize)
+    }
+}
+
+/// Most values of a `quads` argument.
+const MAX_QUAD_VALUES: usize = 4 * crate::problem::MAX_QUADS;
+/// Most values of a `keys` argument (six per shell node).
+const MAX_KEY_VALUES: usize = 6 * crate::problem::MAX_NODES * crate::problem::MAX_KEYS;
+/// Most values of a warm start (six per shell node and frame).
+const MAX_START_VALUES: usize = 6 * crate::problem::MAX_FRAMES_TIMES_NODES;
+/// Most bytes of an options string.
+const MAX_OPTIONS_BYTES: usize = 1 << 20;
+
+fn options(options: &JsValue) -> Result<Options, MorphError> {
+    let text = args::text(options, "options", MAX_OPTIONS_BYTES, true)?;
+    if text.trim().is_empty() {
+        return Ok(Options::default());
+    }
+    serde_json::from_str(&text).map_err(|e| MorphError::BadOption(e.to_string()))
+}
+
+fn parse(quads: &JsValue, keys: &JsValue, n_keys: f64, options: &JsValue) -> Result<(Problem, Options), MorphError> {
+    let opts = self::options(options)?;
+    let quads = args::quads(&args::u32s(quads, "quads", MAX_QUAD_VALUES)?, "quads")?;
+    let flat = args::f64s(keys, "keys", MAX_KEY_VALUES)?;
+    let n_keys = args::whole(n_keys, "nKeys", 0, crate::problem::MAX_KEYS)?;
+    if n_keys < 2 {
         return Err(MorphError::TooFewKeys(n_keys));
+    }
+    if !flat.len().is_multiple_of(n_keys) {
+        return Err(MorphError::LengthMismatch {
+            what: format!("keys ({n_keys} key shapes of equal length)"),
+            expected: flat.len() / n_keys * n_keys,
+            found: flat.len(),
+        });
     }
     let per = flat.len() / n_keys;
     let keys: Vec<Vec<f64>> = flat.chunks(per.max(1)).map(|c| c.to_vec()).collect();
@@ -92,7 +230,12 @@ fn parse(
 
 /// Check a problem without solving (throws the named error).
 #[wasm_bindgen]
-pub fn validate(quads: &Uint32Array, keys: &Float64Array, n_keys: u32, options: &str) -> Result<(), JsValue> {
+pub fn validate(
+    #[wasm_bindgen(unchecked_param_type = "Uint32Array")] quads: &JsValue,
+    #[wasm_bindgen(unchecked_param_type = "Float64Array")] keys: &JsValue,
+    n_keys: f64,
+    #[wasm_bindgen(unchecked_param_type = "string")] options: &JsValue,
+) -> Result<(), JsValue> {
     parse(quads, keys, n_keys, options).map(|_| ()).map_err(|e| js_error(&e))
 }
 
@@ -101,13 +244,13 @@ pub fn validate(quads: &Uint32Array, keys: &Float64Array, n_keys: u32, options: 
 /// `cancelled`).
 #[wasm_bindgen]
 pub fn solve(
-    quads: &Uint32Array,
-    keys: &Float64Array,
-    n_keys: u32,
-    options: &str,
-    progress: Option<Function>,
+    #[wasm_bindgen(unchecked_param_type = "Uint32Array")] quads: &JsValue,
+    #[wasm_bindgen(unchecked_param_type = "Float64Array")] keys: &JsValue,
+    n_keys: f64,
+    #[wasm_bindgen(unchecked_param_type = "string")] options: &JsValue,
+    #[wasm_bindgen(unchecked_param_type = "Function | null")] progress: Option<JsValue>,
 ) -> Result<MorphResult, JsValue> {
-    run_solve(quads, keys, n_keys, options, None, progress).map_err(|e| js_error(&e))
+    run_solve(quads, keys, n_keys, options, None, progress.as_ref()).map_err(|e| js_error(&e))
 }
 
 /// [`solve`] from a given start path (a warm start, e.g. the last solve while dragging a
@@ -116,32 +259,27 @@ pub fn solve(
 /// Newton level instead of the ladder.
 #[wasm_bindgen(js_name = solveFrom)]
 pub fn solve_from(
-    quads: &Uint32Array,
-    keys: &Float64Array,
-    n_keys: u32,
-    options: &str,
-    start: &Float64Array,
-    progress: Option<Function>,
+    #[wasm_bindgen(unchecked_param_type = "Uint32Array")] quads: &JsValue,
+    #[wasm_bindgen(unchecked_param_type = "Float64Array")] keys: &JsValue,
+    n_keys: f64,
+    #[wasm_bindgen(unchecked_param_type = "string")] options: &JsValue,
+    #[wasm_bindgen(unchecked_param_type = "Float64Array")] start: &JsValue,
+    #[wasm_bindgen(unchecked_param_type = "Function | null")] progress: Option<JsValue>,
 ) -> Result<MorphResult, JsValue> {
-    run_solve(quads, keys, n_keys, options, Some(start.to_vec()), progress).map_err(|e| js_error(&e))
+    run_solve(quads, keys, n_keys, options, Some(start), progress.as_ref()).map_err(|e| js_error(&e))
 }
 
 fn run_solve(
-    quads: &Uint32Array,
-    keys: &Float64Array,
-    n_keys: u32,
-    options: &str,
-    start: Option<Vec<f64>>,
-    progress: Option<Function>,
+    quads: &JsValue,
+    keys: &JsValue,
+    n_keys: f64,
+    options: &JsValue,
+    start: Option<&JsValue>,
+    progress: Option<&JsValue>,
 ) -> Result<MorphResult, MorphError> {
     let (problem, opts) = parse(quads, keys, n_keys, options)?;
-    let mut so = SolveOptions::default();
-    if let Some(m) = &opts.method {
-        so.method = m.parse::<Method>()?;
-    }
-    if let Some(i) = &opts.init {
-        so.init = i.parse::<Init>()?;
-    }
+    let start = start.map(|s| args::f64s(s, "start", MAX_START_VALUES)).transpose()?;
+    let progress = args::callback(progress, "progress")?;
     solve_problem(&problem, &opts, start, progress, None)
 }
 
@@ -153,13 +291,15 @@ fn run_solve(
 /// the coarse path while the finer levels run; returning `false` cancels.
 #[wasm_bindgen(js_name = solveProblem)]
 pub fn solve_problem_text(
-    text: &str,
-    options: &str,
-    progress: Option<Function>,
-    level_done: Option<Function>,
+    #[wasm_bindgen(unchecked_param_type = "string")] text: &JsValue,
+    #[wasm_bindgen(unchecked_param_type = "string")] options: &JsValue,
+    #[wasm_bindgen(unchecked_param_type = "Function | null")] progress: Option<JsValue>,
+    #[wasm_bindgen(unchecked_param_type = "Function | null")] level_done: Option<JsValue>,
 ) -> Result<MorphResult, JsValue> {
     let run = || -> Result<MorphResult, MorphError> {
         let (mut problem, opts) = parse_text(text, options)?;
+        let progress = args::callback(progress.as_ref(), "progress")?;
+        let level_done = args::callback(level_done.as_ref(), "levelDone")?;
         if let Some(s) = opts.steps {
             problem.steps = s;
         }
@@ -170,9 +310,14 @@ pub fn solve_problem_text(
 
 /// A baseline (`which` = `"linear"`, or `"arap"` in 2D) of a problem file's text.
 #[wasm_bindgen(js_name = baselineProblem)]
-pub fn baseline_problem_text(text: &str, options: &str, which: &str) -> Result<MorphResult, JsValue> {
+pub fn baseline_problem_text(
+    #[wasm_bindgen(unchecked_param_type = "string")] text: &JsValue,
+    #[wasm_bindgen(unchecked_param_type = "string")] options: &JsValue,
+    #[wasm_bindgen(unchecked_param_type = "string")] which: &JsValue,
+) -> Result<MorphResult, JsValue> {
     let run = || -> Result<MorphResult, MorphError> {
         let (problem, opts) = parse_text(text, options)?;
+        let which = args::text(which, "which", 64, false)?;
         let sol = baseline_path(&problem, which.parse::<Init>()?, opts.steps)?;
         Ok(MorphResult::new(&problem, sol))
     };
@@ -181,17 +326,42 @@ pub fn baseline_problem_text(text: &str, options: &str, which: &str) -> Result<M
 
 /// Default shell directors: unit nodal normals × `half_thickness` (x, y, z per node in
 /// and out; see [`crate::shell::default_directors`]).
+/// Throws `bad-argument` for a half thickness that is not finite and > 0, `length-mismatch`
+/// for positions not a multiple of 3, and `index-out-of-range` for a quad corner (0-based)
+/// beyond the nodes.
 #[wasm_bindgen(js_name = defaultDirectors)]
-pub fn default_directors(quads: &Uint32Array, positions: &Float64Array, half_thickness: f64) -> Float64Array {
-    let q = quads.to_vec();
-    let p = positions.to_vec();
-    let n = (p.len() / 3) as u32;
-    let quads: Vec<[usize; 4]> = q
-        .chunks_exact(4)
-        .filter(|c| c.iter().all(|&a| a < n))
-        .map(|c| [c[0] as usize, c[1] as usize, c[2] as usize, c[3] as usize])
-        .collect();
-    Float64Array::from(&crate::shell::default_directors(&quads, &p, half_thickness)[..])
+pub fn default_directors(
+    #[wasm_bindgen(unchecked_param_type = "Uint32Array")] quads: &JsValue,
+    #[wasm_bindgen(unchecked_param_type = "Float64Array")] positions: &JsValue,
+    half_thickness: f64,
+) -> Result<Float64Array, JsValue> {
+    let run = || -> Result<Float64Array, MorphError> {
+        let quads = args::quads(&args::u32s(quads, "quads", MAX_QUAD_VALUES)?, "quads")?;
+        let p = args::f64s(positions, "positions", 3 * crate::problem::MAX_NODES)?;
+        if !(half_thickness.is_finite() && half_thickness > 0.0) {
+            return Err(args::bad("halfThickness", format!("must be finite and > 0, got {half_thickness}")));
+        }
+        if !p.len().is_multiple_of(3) {
+            return Err(MorphError::LengthMismatch {
+                what: "positions".into(),
+                expected: p.len() / 3 * 3,
+                found: p.len(),
+            });
+        }
+        check_corners(&quads, p.len() / 3)?;
+        Ok(Float64Array::from(&crate::shell::default_directors(&quads, &p, half_thickness)[..]))
+    };
+    run().map_err(|e| js_error(&e))
+}
+
+/// `IndexOutOfRange` for the first quad corner (0-based) that is not below `n_nodes`.
+pub(crate) fn check_corners(quads: &[[usize; 4]], n_nodes: usize) -> Result<(), MorphError> {
+    for (q, quad) in quads.iter().enumerate() {
+        if let Some(&node) = quad.iter().find(|&&a| a >= n_nodes) {
+            return Err(MorphError::IndexOutOfRange { quad: q, node, n_nodes });
+        }
+    }
+    Ok(())
 }
 
 /// Three of every six shell coordinates from `off` (0 positions, 3 directors).
@@ -199,13 +369,10 @@ fn shell_part(coords: &[f64], off: usize) -> Vec<f64> {
     coords.chunks_exact(6).flat_map(|c| [c[off], c[off + 1], c[off + 2]]).collect()
 }
 
-fn parse_text(text: &str, options: &str) -> Result<(Problem, Options), MorphError> {
-    let opts: Options = if options.trim().is_empty() {
-        Options::default()
-    } else {
-        serde_json::from_str(options).map_err(|e| MorphError::BadOption(e.to_string()))?
-    };
-    Ok((Problem::from_json(text)?, opts))
+fn parse_text(text: &JsValue, options: &JsValue) -> Result<(Problem, Options), MorphError> {
+    let opts = self::options(options)?;
+    let text = args::text(text, "text", crate::problem::MAX_TEXT_BYTES, false)?;
+    Ok((Problem::from_json(&text)?, opts))
 }
 
 fn solve_problem(
@@ -229,6 +396,16 @@ fn solve_problem(
         }
         so.start = Some(Path { n_nodes: problem.mesh.n_nodes, n_frames: coords.len() / m, coords });
     }
+    // A callback that throws is reported as such (not as a cancel): its message is kept.
+    let mut thrown: Option<(&str, String)> = None;
+    let mut call = |f: &Function, args: &js_sys::Array, name: &'static str| match f.apply(&JsValue::NULL, args) {
+        Ok(v) => v.as_bool() != Some(false),
+        Err(e) => {
+            let msg = e.dyn_ref::<js_sys::Error>().map(|e| String::from(e.message())).or_else(|| e.as_string());
+            thrown = Some((name, msg.unwrap_or_else(|| "a non-Error value".into())));
+            false
+        }
+    };
     let mut cb = |p: &Progress| match (&progress, p.level_path) {
         (_, Some(path)) => match &level_done {
             None => true,
@@ -244,10 +421,7 @@ fn solve_problem(
                     &Float64Array::from(&directors[..]),
                 );
                 args.push(&JsValue::from_f64(p.energy));
-                match f.apply(&JsValue::NULL, &args) {
-                    Ok(v) => v.as_bool() != Some(false),
-                    Err(_) => false,
-                }
+                call(f, &args, "levelDone")
             }
         },
         (None, None) => true,
@@ -260,27 +434,28 @@ fn solve_problem(
                 &JsValue::from(p.iteration as u32),
             );
             args.push(&JsValue::from_f64(p.energy));
-            match f.apply(&JsValue::NULL, &args) {
-                Ok(v) => v.as_bool() != Some(false),
-                Err(_) => false,
-            }
+            call(f, &args, "progress")
         }
     };
-    let sol = solve_path(problem, &so, &mut cb)?;
-    Ok(MorphResult::new(problem, sol))
+    let sol = solve_path(problem, &so, &mut cb);
+    match (sol, thrown) {
+        (Err(MorphError::Cancelled), Some((name, msg))) => Err(args::bad(name, format!("the callback threw: {msg}"))),
+        (sol, _) => Ok(MorphResult::new(problem, sol?)),
+    }
 }
 
 /// A baseline path, `which` = `"linear"` or `"arap"`, with the same outputs as [`solve`].
 #[wasm_bindgen]
 pub fn baseline(
-    quads: &Uint32Array,
-    keys: &Float64Array,
-    n_keys: u32,
-    options: &str,
-    which: &str,
+    #[wasm_bindgen(unchecked_param_type = "Uint32Array")] quads: &JsValue,
+    #[wasm_bindgen(unchecked_param_type = "Float64Array")] keys: &JsValue,
+    n_keys: f64,
+    #[wasm_bindgen(unchecked_param_type = "string")] options: &JsValue,
+    #[wasm_bindgen(unchecked_param_type = "string")] which: &JsValue,
 ) -> Result<MorphResult, JsValue> {
     let run = || -> Result<MorphResult, MorphError> {
         let (problem, _) = parse(quads, keys, n_keys, options)?;
+        let which = args::text(which, "which", 64, false)?;
         let sol = baseline_path(&problem, which.parse::<Init>()?, None)?;
         Ok(MorphResult::new(&problem, sol))
     };
@@ -426,9 +601,18 @@ impl Polylines {
 /// `tolerance`. Throws `malformed-svg-path` (with `position`), `empty-outline`,
 /// `degenerate-outline`, `bad-option`.
 #[wasm_bindgen(js_name = svgOutline)]
-pub fn svg_outline(d: &str, tolerance: f64, segments: u32) -> Result<Polylines, JsValue> {
-    let flatten = if segments > 0 { Flatten::Segments(segments as usize) } else { Flatten::Tolerance(tolerance) };
-    match Outline::from_svg(d, flatten) {
+pub fn svg_outline(
+    #[wasm_bindgen(unchecked_param_type = "string")] d: &JsValue,
+    tolerance: f64,
+    segments: f64,
+) -> Result<Polylines, JsValue> {
+    let parsed = || -> Result<Outline, MorphError> {
+        let d = args::text(d, "d", crate::problem::MAX_TEXT_BYTES, false)?;
+        let segments = args::whole(segments, "segments", 0, crate::detail::svg::MAX_SEGMENTS_PER_CURVE)?;
+        let flatten = if segments > 0 { Flatten::Segments(segments) } else { Flatten::Tolerance(tolerance) };
+        Outline::from_svg(&d, flatten)
+    };
+    match parsed() {
         Ok(o) => Ok(Polylines::from_rings(&o.rings)),
         Err(e) => {
             let err = js_error(&e);
@@ -463,20 +647,22 @@ pub struct Detail {
 /// rings of key 0 first) and `rings_per_key` (`n_keys` entries). Throws the named errors
 /// of [`DetailModel::new`] (`key-count-mismatch`, `outline-not-covered` with `key`, …).
 #[wasm_bindgen(js_name = buildDetail)]
+#[allow(clippy::too_many_arguments)]
 pub fn build_detail(
-    quads: &Uint32Array,
-    keys: &Float64Array,
-    n_keys: u32,
-    outline_points: &Float64Array,
-    ring_sizes: &Uint32Array,
-    rings_per_key: &Uint32Array,
-    options: &str,
+    #[wasm_bindgen(unchecked_param_type = "Uint32Array")] quads: &JsValue,
+    #[wasm_bindgen(unchecked_param_type = "Float64Array")] keys: &JsValue,
+    n_keys: f64,
+    #[wasm_bindgen(unchecked_param_type = "Float64Array")] outline_points: &JsValue,
+    #[wasm_bindgen(unchecked_param_type = "Uint32Array")] ring_sizes: &JsValue,
+    #[wasm_bindgen(unchecked_param_type = "Uint32Array")] rings_per_key: &JsValue,
+    #[wasm_bindgen(unchecked_param_type = "string")] options: &JsValue,
 ) -> Result<Detail, JsValue> {
     let run = || -> Result<Detail, MorphError> {
-        let o: DetailOptionsJson = if options.trim().is_empty() {
+        let text = args::text(options, "options", MAX_OPTIONS_BYTES, true)?;
+        let o: DetailOptionsJson = if text.trim().is_empty() {
             DetailOptionsJson::default()
         } else {
-            serde_json::from_str(options).map_err(|e| MorphError::BadOption(e.to_string()))?
+            serde_json::from_str(&text).map_err(|e| MorphError::BadOption(e.to_string()))?
         };
         let d = DetailOptions::default();
         let opts = DetailOptions {
@@ -486,14 +672,9 @@ pub fn build_detail(
             max_miss_fraction: o.max_miss_fraction.unwrap_or(d.max_miss_fraction),
             smoothing: o.smoothing.unwrap_or(d.smoothing),
         };
-        let q = quads.to_vec();
-        if !q.len().is_multiple_of(4) {
-            return Err(MorphError::LengthMismatch { what: "quads".into(), expected: q.len() / 4 * 4, found: q.len() });
-        }
-        let quads: Vec<[usize; 4]> =
-            q.chunks(4).map(|c| [c[0] as usize, c[1] as usize, c[2] as usize, c[3] as usize]).collect();
-        let flat = keys.to_vec();
-        let n_keys = n_keys as usize;
+        let quads = args::quads(&args::u32s(quads, "quads", MAX_QUAD_VALUES)?, "quads")?;
+        let flat = args::f64s(keys, "keys", MAX_KEY_VALUES)?;
+        let n_keys = args::whole(n_keys, "nKeys", 0, crate::problem::MAX_KEYS)?;
         if n_keys == 0 {
             return Err(MorphError::TooFewKeys(0));
         }
@@ -503,7 +684,7 @@ pub fn build_detail(
         }
         let n_nodes = flat.len() / (2 * n_keys);
         let keys: Vec<Vec<f64>> = flat.chunks(2 * n_nodes.max(1)).map(|c| c.to_vec()).collect();
-        let per_key = rings_per_key.to_vec();
+        let per_key = args::u32s(rings_per_key, "ringsPerKey", crate::problem::MAX_KEYS)?;
         if per_key.len() != n_keys {
             return Err(MorphError::KeyCountMismatch {
                 what: "outlines (rings_per_key entries)".into(),
@@ -511,8 +692,9 @@ pub fn build_detail(
                 found: per_key.len(),
             });
         }
-        let sizes: Vec<usize> = ring_sizes.to_vec().into_iter().map(|s| s as usize).collect();
-        let n_rings: usize = per_key.iter().map(|&r| r as usize).sum();
+        let max_pts = crate::detail::MAX_OUTLINE_POINTS;
+        let n_rings = args::sum(&per_key, "ringsPerKey", max_pts)?;
+        let sizes = args::u32s(ring_sizes, "ringSizes", max_pts)?;
         if sizes.len() != n_rings {
             return Err(MorphError::LengthMismatch {
                 what: "ring_sizes".into(),
@@ -520,8 +702,9 @@ pub fn build_detail(
                 found: sizes.len(),
             });
         }
-        let pts = outline_points.to_vec();
-        let n_pts: usize = sizes.iter().sum();
+        let n_pts = args::sum(&sizes, "ringSizes", max_pts)?;
+        let sizes: Vec<usize> = sizes.into_iter().map(|s| s as usize).collect();
+        let pts = args::f64s(outline_points, "outlinePoints", 2 * max_pts)?;
         if pts.len() != 2 * n_pts {
             return Err(MorphError::LengthMismatch {
                 what: "outline_points".into(),
@@ -638,63 +821,96 @@ impl Detail {
         Uint32Array::from(&v[..])
     }
     /// Key `key`'s elevation map: `nEdges × (resolution + 1)`, edge-major.
-    pub fn elevations(&self, key: u32) -> Result<Float64Array, JsValue> {
-        self.check_key(key)?;
-        Ok(Float64Array::from(&self.model.elevation_map(key as usize).values[..]))
+    pub fn elevations(&self, key: f64) -> Result<Float64Array, JsValue> {
+        let key = self.check_key(key)?;
+        Ok(Float64Array::from(&self.model.elevation_map(key).values[..]))
     }
     /// 1 where key `key`'s ray missed and the value was interpolated.
-    pub fn missed(&self, key: u32) -> Result<Uint8Array, JsValue> {
-        self.check_key(key)?;
-        let v: Vec<u8> = self.model.elevation_map(key as usize).missed.iter().map(|&m| m as u8).collect();
+    pub fn missed(&self, key: f64) -> Result<Uint8Array, JsValue> {
+        let key = self.check_key(key)?;
+        let v: Vec<u8> = self.model.elevation_map(key).missed.iter().map(|&m| m as u8).collect();
         Ok(Uint8Array::from(&v[..]))
     }
     /// Elevations blended between keys `segment` and `segment + 1` at t ∈ [0, 1].
-    pub fn blend(&self, segment: u32, t: f64) -> Result<Float64Array, JsValue> {
-        let v = self.model.blend(segment as usize, t).map_err(|e| js_error(&e))?;
-        Ok(Float64Array::from(&v[..]))
+    pub fn blend(&self, segment: f64, t: f64) -> Result<Float64Array, JsValue> {
+        let run = || self.model.blend(self.segment(segment)?, t);
+        run().map(|v| Float64Array::from(&v[..])).map_err(|e| js_error(&e))
     }
     /// The outline of a configuration (`x, y` per node) with the given elevations.
-    pub fn outline(&self, coords: &Float64Array, elevations: &Float64Array) -> Result<Polylines, JsValue> {
-        let rings = self.model.outline(&coords.to_vec(), &elevations.to_vec()).map_err(|e| js_error(&e))?;
-        Ok(Polylines::from_rings(&rings))
+    pub fn outline(
+        &self,
+        #[wasm_bindgen(unchecked_param_type = "Float64Array")] coords: &JsValue,
+        #[wasm_bindgen(unchecked_param_type = "Float64Array")] elevations: &JsValue,
+    ) -> Result<Polylines, JsValue> {
+        let run = || -> Result<Polylines, MorphError> {
+            let (x, v) = (self.coords(coords)?, self.values(elevations)?);
+            Ok(Polylines::from_rings(&self.model.outline(&x, &v)?))
+        };
+        run().map_err(|e| js_error(&e))
     }
     /// The outline of a frame in key segment `segment` at t: [`Detail::blend`] + [`Detail::outline`].
     #[wasm_bindgen(js_name = outlineAt)]
-    pub fn outline_at(&self, coords: &Float64Array, segment: u32, t: f64) -> Result<Polylines, JsValue> {
+    pub fn outline_at(
+        &self,
+        #[wasm_bindgen(unchecked_param_type = "Float64Array")] coords: &JsValue,
+        segment: f64,
+        t: f64,
+    ) -> Result<Polylines, JsValue> {
         let run = || -> Result<Polylines, MorphError> {
-            let v = self.model.blend(segment as usize, t)?;
-            Ok(Polylines::from_rings(&self.model.outline(&coords.to_vec(), &v)?))
+            let v = self.model.blend(self.segment(segment)?, t)?;
+            Ok(Polylines::from_rings(&self.model.outline(&self.coords(coords)?, &v)?))
         };
         run().map_err(|e| js_error(&e))
     }
     /// Locate points (`x, y` pairs) of key `key`'s shape.
-    pub fn locate(&self, key: u32, points: &Float64Array) -> Result<Anchors, JsValue> {
-        let anchors = self.model.locate_all(key as usize, &points.to_vec()).map_err(|e| js_error(&e))?;
-        Ok(Anchors { anchors })
+    pub fn locate(
+        &self,
+        key: f64,
+        #[wasm_bindgen(unchecked_param_type = "Float64Array")] points: &JsValue,
+    ) -> Result<Anchors, JsValue> {
+        let run = || -> Result<Anchors, MorphError> {
+            let key = args::index(key, "key", self.model.n_keys(), "key")?;
+            let points = args::f64s(points, "points", 2 * crate::detail::MAX_OUTLINE_POINTS)?;
+            Ok(Anchors { anchors: self.model.locate_all(key, &points)? })
+        };
+        run().map_err(|e| js_error(&e))
     }
     /// Positions (`x, y` per anchor; 0, 0 for points not located) in a configuration with
     /// the given elevations.
     pub fn place(
         &self,
         anchors: &Anchors,
-        coords: &Float64Array,
-        elevations: &Float64Array,
+        #[wasm_bindgen(unchecked_param_type = "Float64Array")] coords: &JsValue,
+        #[wasm_bindgen(unchecked_param_type = "Float64Array")] elevations: &JsValue,
     ) -> Result<Float64Array, JsValue> {
-        let p =
-            self.model.place_all(&anchors.anchors, &coords.to_vec(), &elevations.to_vec()).map_err(|e| js_error(&e))?;
-        let flat: Vec<f64> = p.iter().flat_map(|q| q.unwrap_or([0.0, 0.0])).collect();
-        Ok(Float64Array::from(&flat[..]))
+        let run = || -> Result<Float64Array, MorphError> {
+            let (x, v) = (self.coords(coords)?, self.values(elevations)?);
+            let p = self.model.place_all(&anchors.anchors, &x, &v)?;
+            let flat: Vec<f64> = p.iter().flat_map(|q| q.unwrap_or([0.0, 0.0])).collect();
+            Ok(Float64Array::from(&flat[..]))
+        };
+        run().map_err(|e| js_error(&e))
     }
 }
 
 impl Detail {
-    fn check_key(&self, key: u32) -> Result<(), JsValue> {
-        if key as usize >= self.model.n_keys() {
-            return Err(js_error(&MorphError::BadOption(format!(
-                "key {key} is out of range (there are {})",
-                self.model.n_keys()
-            ))));
-        }
-        Ok(())
+    fn check_key(&self, key: f64) -> Result<usize, JsValue> {
+        args::index(key, "key", self.model.n_keys(), "key").map_err(|e| js_error(&e))
+    }
+
+    /// A key segment index (0-based, below keys − 1; segment 0 for a single key).
+    fn segment(&self, segment: f64) -> Result<usize, MorphError> {
+        args::index(segment, "segment", self.model.n_keys().saturating_sub(1).max(1), "key segment")
+    }
+
+    /// A configuration argument (x, y per node), copied after the length check.
+    fn coords(&self, v: &JsValue) -> Result<Vec<f64>, MorphError> {
+        args::f64s(v, "coords", 2 * crate::problem::MAX_NODES)
+    }
+
+    /// An elevations argument, copied after the length check.
+    fn values(&self, v: &JsValue) -> Result<Vec<f64>, MorphError> {
+        let n = self.model.boundary().len() * (self.model.options().resolution + 1);
+        args::f64s(v, "elevations", n)
     }
 }

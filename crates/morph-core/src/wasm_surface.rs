@@ -6,7 +6,7 @@
 use crate::error::MorphError;
 use crate::shell::default_directors;
 use crate::surface::{self, SurfaceFormat, SurfaceModel, SurfaceOptions, TriSurface};
-use crate::wasm::js_error;
+use crate::wasm::{args, check_corners, js_error};
 use js_sys::{Float64Array, Uint32Array, Uint8Array};
 use wasm_bindgen::prelude::*;
 
@@ -53,10 +53,13 @@ impl JsTriSurface {
 /// embedded base64 buffers) or `"glb"`. Throws `malformed-surface` (with `line` or
 /// `byte`), `unsupported-surface`, `empty-surface`, `too-large`.
 #[wasm_bindgen(js_name = parseSurface)]
-pub fn parse_surface(bytes: &Uint8Array, format: &str) -> Result<JsTriSurface, JsValue> {
+pub fn parse_surface(
+    #[wasm_bindgen(unchecked_param_type = "Uint8Array")] bytes: &JsValue,
+    #[wasm_bindgen(unchecked_param_type = "string")] format: &JsValue,
+) -> Result<JsTriSurface, JsValue> {
     let run = || -> Result<TriSurface, MorphError> {
-        let f = SurfaceFormat::from_name(format)?;
-        surface::parse_surface(&bytes.to_vec(), f)
+        let f = SurfaceFormat::from_name(&args::text(format, "format", 64, false)?)?;
+        surface::parse_surface(&args::bytes(bytes, "bytes", surface::MAX_SURFACE_BYTES)?, f)
     };
     run().map(|inner| JsTriSurface { inner }).map_err(|e| surface_error(&e))
 }
@@ -97,50 +100,51 @@ fn split(flat: &[f64], n_keys: usize, what: &str) -> Result<Vec<Vec<f64>>, Morph
 #[wasm_bindgen(js_name = buildSurfaceDetail)]
 #[allow(clippy::too_many_arguments)]
 pub fn build_surface_detail(
-    quads: &Uint32Array,
-    key_positions: &Float64Array,
-    key_directors: &Float64Array,
-    n_keys: u32,
-    surface_positions: &Float64Array,
-    surface_vertex_counts: &Uint32Array,
-    surface_triangles: &Uint32Array,
-    surface_triangle_counts: &Uint32Array,
-    resolution: u32,
+    #[wasm_bindgen(unchecked_param_type = "Uint32Array")] quads: &JsValue,
+    #[wasm_bindgen(unchecked_param_type = "Float64Array")] key_positions: &JsValue,
+    #[wasm_bindgen(unchecked_param_type = "Float64Array")] key_directors: &JsValue,
+    n_keys: f64,
+    #[wasm_bindgen(unchecked_param_type = "Float64Array")] surface_positions: &JsValue,
+    #[wasm_bindgen(unchecked_param_type = "Uint32Array")] surface_vertex_counts: &JsValue,
+    #[wasm_bindgen(unchecked_param_type = "Uint32Array")] surface_triangles: &JsValue,
+    #[wasm_bindgen(unchecked_param_type = "Uint32Array")] surface_triangle_counts: &JsValue,
+    resolution: f64,
 ) -> Result<SurfaceDetail, JsValue> {
     let run = || -> Result<SurfaceDetail, MorphError> {
-        let q = quads.to_vec();
-        if !q.len().is_multiple_of(4) {
-            return Err(MorphError::LengthMismatch { what: "quads".into(), expected: q.len() / 4 * 4, found: q.len() });
+        use crate::problem::{MAX_KEYS, MAX_NODES, MAX_QUADS};
+        let quads = args::quads(&args::u32s(quads, "quads", 4 * MAX_QUADS)?, "quads")?;
+        let n_keys = args::whole(n_keys, "nKeys", 0, MAX_KEYS)?;
+        let resolution = args::whole(resolution, "resolution", 0, surface::MAX_SURFACE_RESOLUTION)?;
+        let kp = args::f64s(key_positions, "keyPositions", 3 * MAX_NODES * MAX_KEYS)?;
+        if kp.is_empty() {
+            return Err(args::bad("keyPositions", "is empty (it needs nKeys × nNodes × 3 values)"));
         }
-        let quads: Vec<[usize; 4]> =
-            q.chunks(4).map(|c| [c[0] as usize, c[1] as usize, c[2] as usize, c[3] as usize]).collect();
-        let n_keys = n_keys as usize;
-        let positions = split(&key_positions.to_vec(), n_keys, "keyPositions")?;
-        let dflat = key_directors.to_vec();
+        let positions = split(&kp, n_keys, "keyPositions")?;
+        check_corners(&quads, positions[0].len() / 3)?;
+        let dflat = args::f64s(key_directors, "keyDirectors", 3 * MAX_NODES * MAX_KEYS)?;
         let directors = if dflat.is_empty() {
             positions.iter().map(|x| default_directors(&quads, x, 1.0)).collect()
         } else {
-            let d = split(&dflat, n_keys, "keyDirectors")?;
-            if d[0].len() != positions[0].len() {
+            if dflat.len() != kp.len() {
                 return Err(MorphError::LengthMismatch {
-                    what: "keyDirectors".into(),
-                    expected: positions[0].len() * n_keys,
+                    what: "keyDirectors (empty, or as long as keyPositions)".into(),
+                    expected: kp.len(),
                     found: dflat.len(),
                 });
             }
-            d
+            split(&dflat, n_keys, "keyDirectors")?
         };
-        let vcounts = surface_vertex_counts.to_vec();
-        let tcounts = surface_triangle_counts.to_vec();
+        let vcounts = args::u32s(surface_vertex_counts, "surfaceVertexCounts", MAX_KEYS)?;
+        let tcounts = args::u32s(surface_triangle_counts, "surfaceTriangleCounts", MAX_KEYS)?;
         for (what, n) in [("surfaceVertexCounts", vcounts.len()), ("surfaceTriangleCounts", tcounts.len())] {
             if n != n_keys {
                 return Err(MorphError::KeyCountMismatch { what: what.into(), expected: n_keys, found: n });
             }
         }
-        let sp = surface_positions.to_vec();
-        let st = surface_triangles.to_vec();
-        let nv: usize = vcounts.iter().map(|&c| c as usize).sum();
-        let nt: usize = tcounts.iter().map(|&c| c as usize).sum();
+        let nv = args::sum(&vcounts, "surfaceVertexCounts", surface::MAX_SURFACE_SIZE)?;
+        let nt = args::sum(&tcounts, "surfaceTriangleCounts", surface::MAX_SURFACE_SIZE)?;
+        let sp = args::f64s(surface_positions, "surfacePositions", 3 * surface::MAX_SURFACE_SIZE)?;
+        let st = args::u32s(surface_triangles, "surfaceTriangles", 3 * surface::MAX_SURFACE_SIZE)?;
         if sp.len() != 3 * nv {
             return Err(MorphError::LengthMismatch {
                 what: "surfacePositions".into(),
@@ -171,7 +175,7 @@ pub fn build_surface_detail(
             v0 += nv;
             t0 += nt;
         }
-        let opts = SurfaceOptions { resolution: resolution as usize, ..SurfaceOptions::default() };
+        let opts = SurfaceOptions { resolution, ..SurfaceOptions::default() };
         Ok(SurfaceDetail { model: SurfaceModel::new(&quads, &positions, &directors, &surfaces, &opts)? })
     };
     run().map_err(|e| surface_error(&e))
@@ -194,25 +198,28 @@ impl SurfaceDetail {
     #[wasm_bindgen(js_name = surfaceAt)]
     pub fn surface_at(
         &self,
-        positions: &Float64Array,
-        directors: &Float64Array,
-        segment: u32,
+        #[wasm_bindgen(unchecked_param_type = "Float64Array")] positions: &JsValue,
+        #[wasm_bindgen(unchecked_param_type = "Float64Array")] directors: &JsValue,
+        segment: f64,
         t: f64,
     ) -> Result<Float64Array, JsValue> {
-        let x = positions.to_vec();
-        let mut d = directors.to_vec();
-        if d.is_empty() && x.len() == 3 * self.model.n_nodes() {
-            d = default_directors(self.model.quads(), &x, 1.0);
-        }
-        self.model
-            .surface_at(&x, &d, segment as usize, t)
-            .map(|v| Float64Array::from(&v[..]))
-            .map_err(|e| surface_error(&e))
+        let run = || -> Result<Vec<f64>, MorphError> {
+            let n = 3 * self.model.n_nodes();
+            let x = args::f64s(positions, "positions", n)?;
+            let mut d = args::f64s(directors, "directors", n)?;
+            if d.is_empty() && x.len() == n {
+                d = default_directors(self.model.quads(), &x, 1.0);
+            }
+            let segments = self.model.n_keys().saturating_sub(1).max(1);
+            let segment = args::index(segment, "segment", segments, "key segment")?;
+            self.model.surface_at(&x, &d, segment, t)
+        };
+        run().map(|v| Float64Array::from(&v[..])).map_err(|e| surface_error(&e))
     }
 
     /// 1 for every vertex of key `k`'s map whose ray missed (value filled from neighbours).
     #[wasm_bindgen(js_name = keyMissed)]
-    pub fn key_missed(&self, k: u32) -> Result<Uint8Array, JsValue> {
+    pub fn key_missed(&self, k: f64) -> Result<Uint8Array, JsValue> {
         let m = self.map(k)?;
         let v: Vec<u8> = m.missed.iter().map(|&b| b as u8).collect();
         Ok(Uint8Array::from(&v[..]))
@@ -220,7 +227,7 @@ impl SurfaceDetail {
 
     /// Key `k`'s elevations, one per vertex.
     #[wasm_bindgen(js_name = keyElevations)]
-    pub fn key_elevations(&self, k: u32) -> Result<Float64Array, JsValue> {
+    pub fn key_elevations(&self, k: f64) -> Result<Float64Array, JsValue> {
         Ok(Float64Array::from(&self.map(k)?.values[..]))
     }
 
@@ -243,11 +250,8 @@ impl SurfaceDetail {
 }
 
 impl SurfaceDetail {
-    fn map(&self, k: u32) -> Result<&surface::SurfaceElevation, JsValue> {
-        if k as usize >= self.model.n_keys() {
-            let e = MorphError::BadOption(format!("key {k} is out of range (there are {})", self.model.n_keys()));
-            return Err(surface_error(&e));
-        }
-        Ok(self.model.elevation_map(k as usize))
+    fn map(&self, k: f64) -> Result<&surface::SurfaceElevation, JsValue> {
+        let k = args::index(k, "k", self.model.n_keys(), "key").map_err(|e| surface_error(&e))?;
+        Ok(self.model.elevation_map(k))
     }
 }

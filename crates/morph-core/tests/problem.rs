@@ -565,10 +565,27 @@ fn degenerate_quad() {
     assert!(problem::quad_gauss_det_j(&pts).iter().any(|&d| d <= 0.0));
     let v = with_key(square(), 1, json!(pts));
     assert_eq!(parse(&v), Err(MorphError::DegenerateQuad { key: 1, quad: 0 }));
-    // Tiny relative to the key's bounding box.
+    // A sliver: 1e6 long, 1e-7 wide. The tolerance is relative to each quad's own size, so
+    // the blame falls on the sliver (quad 1, holding the far nodes), not on its small,
+    // well-shaped neighbour (quad 0).
     let mut v = two_squares();
     v["keys"][0] = json!([[0, 0], [1e-7, 0], [1e6, 0], [0, 1e-7], [1e-7, 1e-7], [1e6, 1e-7]]);
-    assert_eq!(parse(&v), Err(MorphError::DegenerateQuad { key: 0, quad: 0 }));
+    assert_eq!(parse(&v), Err(MorphError::DegenerateQuad { key: 0, quad: 1 }));
+}
+
+#[test]
+fn a_stray_node_far_away_is_blamed_on_its_own_quad() {
+    // Three unit squares in a row; node 7 (0-based, top of the last column) is moved 1e15
+    // away. Before, every quad was measured against the whole key's bounding box, and quad
+    // 0, which does not contain node 7, was blamed.
+    let quads = json!([[0, 1, 5, 4], [1, 2, 6, 5], [2, 3, 7, 6]]);
+    let grid: Vec<[f64; 2]> = (0..8).map(|i| [(i % 4) as f64, (i / 4) as f64]).collect();
+    let mut stray = grid.clone();
+    stray[7] = [3.0, 1e15];
+    let v = json!({"format": "actual-morph/problem", "version": 1, "quads": quads, "keys": [grid, stray]});
+    let e = parse(&v).unwrap_err();
+    assert_eq!(e.quad(), Some(2), "{e}");
+    assert_eq!(e.key(), Some(1));
 }
 
 #[test]
@@ -617,6 +634,24 @@ fn bad_material() {
     let mut v = square();
     v["material"] = json!({"young": 1e-300, "poisson": -0.999});
     parse(&v).expect("the open domain is accepted");
+    // Beyond 1e100 the energy's products overflow: E = 1e300 gave a null gradient norm with
+    // exit 0, E = 1e308 "no valid start path". Now the material is named.
+    for e in [1e101, 1e300, 1e308] {
+        v["material"] = json!({"young": e, "poisson": 0.3});
+        let err = parse(&v).unwrap_err();
+        assert!(matches!(&err, MorphError::BadMaterial(m) if m.contains("Young's modulus")), "{err}");
+    }
+}
+
+#[test]
+fn a_top_level_array_is_named() {
+    for (text, what) in [("[1, 2]", "an array"), ("\"x\"", "a string"), ("3", "a number"), ("null", "null")] {
+        let e = Problem::from_json(text).unwrap_err();
+        assert_eq!(e, MorphError::MalformedJson(format!("expected a JSON object at the top level, got {what}")));
+    }
+    // Not JSON at all: serde's message with the position.
+    let e = Problem::from_json("[1, }").unwrap_err();
+    assert!(matches!(&e, MorphError::MalformedJson(m) if m.contains("line 1 column")), "{e}");
 }
 
 #[test]

@@ -7,10 +7,15 @@ use morph_core::wasm::{baseline, solve, solve_from, validate};
 use wasm_bindgen::JsValue;
 use wasm_bindgen_test::*;
 
+/// A JS string argument.
+fn js(s: &str) -> JsValue {
+    JsValue::from_str(s)
+}
+
 const BAR: &str = include_str!("../../../cases/bar-arch.json");
 const REFERENCE: &str = include_str!("../../../cases/reference.json");
 
-fn arrays(text: &str) -> (Uint32Array, Float64Array, u32) {
+fn arrays(text: &str) -> (Uint32Array, Float64Array, f64) {
     let v: serde_json::Value = serde_json::from_str(text).unwrap();
     let quads: Vec<u32> = v["quads"]
         .as_array()
@@ -25,7 +30,7 @@ fn arrays(text: &str) -> (Uint32Array, Float64Array, u32) {
             k.as_array().unwrap().iter().flat_map(|p| p.as_array().unwrap().iter().map(|c| c.as_f64().unwrap()))
         })
         .collect();
-    (Uint32Array::from(&quads[..]), Float64Array::from(&flat[..]), keys.len() as u32)
+    (Uint32Array::from(&quads[..]), Float64Array::from(&flat[..]), keys.len() as f64)
 }
 
 #[wasm_bindgen_test]
@@ -38,7 +43,7 @@ fn solves_the_bar_to_the_reference_energy() {
         "level",
         "globalThis.__levels = Math.max(globalThis.__levels || 0, level + 1); return true;",
     );
-    let res = solve(&q, &k, n, r#"{"steps":64}"#, Some(progress)).unwrap();
+    let res = solve(&q, &k, n, &js(r#"{"steps":64}"#), Some(progress.into())).unwrap();
     assert!((res.energy() - want).abs() / want < 1e-8, "{} vs {}", res.energy(), want);
     assert_eq!(res.n_frames(), 65);
     assert_eq!(res.frames().length(), 65 * 24 * 2);
@@ -49,7 +54,7 @@ fn solves_the_bar_to_the_reference_energy() {
     let path: serde_json::Value = serde_json::from_str(&res.path_json()).unwrap();
     assert_eq!(path["format"], "actual-morph/path");
     assert_eq!(path["frames"].as_array().unwrap().len(), 65);
-    let lin = baseline(&q, &k, n, r#"{"steps":64}"#, "linear").unwrap();
+    let lin = baseline(&q, &k, n, &js(r#"{"steps":64}"#), &js("linear")).unwrap();
     assert!(lin.energy() > 10.0 * res.energy());
 }
 
@@ -65,27 +70,27 @@ fn bad_input_throws_a_named_error() {
         .flat_map(|q| q.as_array().unwrap().iter().map(|i| i.as_u64().unwrap() as u32))
         .collect();
     quads[..4].reverse();
-    let err = validate(&Uint32Array::from(&quads[..]), &k, n, "").unwrap_err();
+    let err = validate(&Uint32Array::from(&quads[..]), &k, n, &js("")).unwrap_err();
     assert_eq!(Reflect::get(&err, &JsValue::from_str("code")).unwrap().as_string().unwrap(), "clockwise-quad");
     assert_eq!(Reflect::get(&err, &JsValue::from_str("quad")).unwrap().as_f64().unwrap(), 0.0);
-    let err = solve(&Uint32Array::from(&quads[..]), &k, n, r#"{"poisson":0.7}"#, None).err().unwrap();
+    let err = solve(&Uint32Array::from(&quads[..]), &k, n, &js(r#"{"poisson":0.7}"#), None).err().unwrap();
     assert_eq!(Reflect::get(&err, &JsValue::from_str("code")).unwrap().as_string().unwrap(), "bad-material");
     let cancel = js_sys::Function::new_no_args("return false;");
     let (q, k, n) = arrays(BAR);
-    let err = solve(&q, &k, n, "", Some(cancel)).err().unwrap();
+    let err = solve(&q, &k, n, &js(""), Some(cancel.into())).err().unwrap();
     assert_eq!(Reflect::get(&err, &JsValue::from_str("code")).unwrap().as_string().unwrap(), "cancelled");
 }
 
 #[wasm_bindgen_test]
 fn warm_start_from_a_previous_result() {
     let (q, k, n) = arrays(BAR);
-    let cold = solve(&q, &k, n, r#"{"steps":16}"#, None).unwrap();
-    let warm = solve_from(&q, &k, n, r#"{"steps":16}"#, &cold.frames(), None).unwrap();
+    let cold = solve(&q, &k, n, &js(r#"{"steps":16}"#), None).unwrap();
+    let warm = solve_from(&q, &k, n, &js(r#"{"steps":16}"#), &cold.frames(), None).unwrap();
     assert!((warm.energy() - cold.energy()).abs() <= 1e-12 * cold.energy());
     let report: serde_json::Value = serde_json::from_str(&warm.report()).unwrap();
     assert_eq!(report["init"], "given");
     assert_eq!(report["levels"].as_array().unwrap().len(), 1);
-    let err = solve_from(&q, &k, n, r#"{"steps":8}"#, &cold.frames(), None).err().unwrap();
+    let err = solve_from(&q, &k, n, &js(r#"{"steps":8}"#), &cold.frames(), None).err().unwrap();
     assert_eq!(Reflect::get(&err, &JsValue::from_str("code")).unwrap().as_string().unwrap(), "bad-option");
 }
 
@@ -97,47 +102,49 @@ fn detail_outlines_from_svg_rebuild_and_correspond() {
     let (q, k, _) = arrays(BAR);
     let key0: Vec<f64> = k.to_vec()[..48].to_vec();
     // Key 0 is the rectangle [0, 7] × [−0.5, 0.5]; its outline, 0.1 outside, as SVG.
-    let o = svg_outline("M-0.1,-0.6 H7.1 V0.6 H-0.1 Z", 1e-3, 0).unwrap();
+    let o = svg_outline(&js("M-0.1,-0.6 H7.1 V0.6 H-0.1 Z"), 1e-3, 0.0).unwrap();
     assert_eq!(o.n_rings(), 1);
     assert_eq!(o.ring_sizes().to_vec(), vec![4]);
     let d = build_detail(
         &q,
         &Float64Array::from(&key0[..]),
-        1,
+        1.0,
         &o.points(),
         &o.ring_sizes(),
         &Uint32Array::from(&[1u32][..]),
-        r#"{"resolution":8}"#,
+        &js(r#"{"resolution":8}"#),
     )
     .unwrap();
     assert_eq!(d.resolution(), 8);
-    let e = d.elevations(0).unwrap().to_vec();
+    let e = d.elevations(0.0).unwrap().to_vec();
     assert_eq!(e.len(), d.n_edges() as usize * 9);
     assert!(e.iter().all(|v| (v - 0.1).abs() < 1e-12));
-    let ring = d.outline_at(&Float64Array::from(&key0[..]), 0, 0.0).unwrap();
+    let ring = d.outline_at(&Float64Array::from(&key0[..]), 0.0, 0.0).unwrap();
     assert_eq!(ring.points().length(), d.n_edges() * 9 * 2);
-    let anchors = d.locate(0, &Float64Array::from(&[3.5, 0.0, 3.5, 0.55, 50.0, 50.0][..])).unwrap();
+    let anchors = d.locate(0.0, &Float64Array::from(&[3.5, 0.0, 3.5, 0.55, 50.0, 50.0][..])).unwrap();
     assert_eq!(anchors.kinds().to_vec(), vec![1, 2, 0]);
-    let placed = d.place(&anchors, &Float64Array::from(&key0[..]), &d.elevations(0).unwrap()).unwrap().to_vec();
+    let placed = d.place(&anchors, &Float64Array::from(&key0[..]), &d.elevations(0.0).unwrap()).unwrap().to_vec();
     assert!((placed[0] - 3.5).abs() < 1e-9 && placed[1].abs() < 1e-9);
     assert!((placed[2] - 3.5).abs() < 1e-9 && (placed[3] - 0.55).abs() < 1e-9);
     let code = |e: &JsValue| Reflect::get(e, &JsValue::from_str("code")).unwrap().as_string().unwrap();
-    let err = svg_outline("M 0 0 L 1 #", 1e-3, 0).err().unwrap();
+    let err = svg_outline(&js("M 0 0 L 1 #"), 1e-3, 0.0).err().unwrap();
     assert_eq!(code(&err), "malformed-svg-path");
     assert_eq!(Reflect::get(&err, &JsValue::from_str("position")).unwrap().as_f64(), Some(10.0));
     // Two keys, one outline.
-    let err = build_detail(&q, &k, 2, &o.points(), &o.ring_sizes(), &Uint32Array::from(&[1u32][..]), "").err().unwrap();
+    let err = build_detail(&q, &k, 2.0, &o.points(), &o.ring_sizes(), &Uint32Array::from(&[1u32][..]), &js(""))
+        .err()
+        .unwrap();
     assert_eq!(code(&err), "key-count-mismatch");
     // An outline the mesh does not enclose.
-    let far = svg_outline("M20,20 h1 v1 h-1 z", 1e-3, 0).unwrap();
+    let far = svg_outline(&js("M20,20 h1 v1 h-1 z"), 1e-3, 0.0).unwrap();
     let err = build_detail(
         &q,
         &Float64Array::from(&key0[..]),
-        1,
+        1.0,
         &far.points(),
         &far.ring_sizes(),
         &Uint32Array::from(&[1u32][..]),
-        "",
+        &js(""),
     )
     .err()
     .unwrap();
@@ -179,7 +186,7 @@ fn solves_a_3d_shell_problem_file() {
         "steps, n, f, d, e",
         "(globalThis.__lv = globalThis.__lv || []).push([steps, n, f.length, d.length, e]); return true;",
     );
-    let res = solve_problem_text(&text, "", None, Some(level_done)).unwrap();
+    let res = solve_problem_text(&js(&text), &js(""), None, Some(level_done.into())).unwrap();
     // Each ladder level's optimum came out as it was found: 2, 4 and 8 steps.
     let lv = js_sys::Array::from(&Reflect::get(&js_sys::global(), &JsValue::from_str("__lv")).unwrap());
     let seen: Vec<Vec<f64>> =
@@ -194,19 +201,19 @@ fn solves_a_3d_shell_problem_file() {
     assert_eq!(res.frames().length(), 9 * 9 * 3);
     assert_eq!(res.directors().length(), 9 * 9 * 3);
     assert_eq!(res.inverted().to_vec().iter().map(|&v| v as u32).sum::<u32>(), 0);
-    let lin = baseline_problem_text(&text, "", "linear").unwrap();
+    let lin = baseline_problem_text(&js(&text), &js(""), &js("linear")).unwrap();
     assert!(res.energy() > 0.0 && res.energy() < lin.energy());
     // Key 0's directors are the default ones: normals × thickness / 2.
     let d = res.directors().to_vec();
     assert!(d[..27].chunks(3).all(|v| v[0].abs() < 1e-12 && v[1].abs() < 1e-12 && (v[2] - 0.05).abs() < 1e-12));
     let pos: Vec<f64> = res.frames().to_vec()[..27].to_vec();
     let quads: Vec<u32> = vec![0, 1, 4, 3, 1, 2, 5, 4, 3, 4, 7, 6, 4, 5, 8, 7];
-    let dd = default_directors(&Uint32Array::from(&quads[..]), &Float64Array::from(&pos[..]), 0.05).to_vec();
+    let dd = default_directors(&Uint32Array::from(&quads[..]), &Float64Array::from(&pos[..]), 0.05).unwrap().to_vec();
     assert!(dd.iter().zip(&d[..27]).all(|(a, b)| (a - b).abs() < 1e-12));
     let path: serde_json::Value = serde_json::from_str(&res.path_json()).unwrap();
     assert_eq!(path["dim"], 3);
     assert_eq!(path["directors"].as_array().unwrap().len(), 9);
     // A 2D-only option is a named error.
-    let err = solve_problem_text(&text, r#"{"init":"arap"}"#, None, None).err().unwrap();
+    let err = solve_problem_text(&js(&text), &js(r#"{"init":"arap"}"#), None, None).err().unwrap();
     assert_eq!(Reflect::get(&err, &JsValue::from_str("code")).unwrap().as_string().unwrap(), "bad-option");
 }

@@ -23,7 +23,7 @@ const OBJ: &str = "v 0 0 0.2\nv 2 0 0.2\nv 2 2 0.2\nv 0 2 0.2\nf 1 2 3 4\n";
 
 #[wasm_bindgen_test]
 fn parse_build_and_rebuild() {
-    let s = parse_surface(&Uint8Array::from(OBJ.as_bytes()), "obj").unwrap();
+    let s = parse_surface(&Uint8Array::from(OBJ.as_bytes()), &JsValue::from_str("obj")).unwrap();
     assert_eq!(s.n_vertices(), 4);
     assert_eq!(s.triangles().to_vec(), vec![0, 1, 2, 0, 2, 3]);
     let (quads, x) = plane();
@@ -34,30 +34,30 @@ fn parse_build_and_rebuild() {
         &Uint32Array::from(&quads[..]),
         &Float64Array::from(&keys[..]),
         &Float64Array::new_with_length(0),
-        2,
+        2.0,
         &Float64Array::from(&pos[..]),
         &Uint32Array::from(&[4u32, 4][..]),
         &Uint32Array::from(&tris[..]),
         &Uint32Array::from(&[2u32, 2][..]),
-        4,
+        4.0,
     )
     .unwrap();
     assert_eq!(d.resolution(), 4);
     assert_eq!(d.n_vertices(), 81);
     assert_eq!(d.triangles().length(), 3 * 2 * 16 * 4);
-    let v = d.surface_at(&Float64Array::from(&x[..]), &Float64Array::new_with_length(0), 0, 0.5).unwrap().to_vec();
+    let v = d.surface_at(&Float64Array::from(&x[..]), &Float64Array::new_with_length(0), 0.0, 0.5).unwrap().to_vec();
     assert_eq!(v.len(), 3 * 81);
     assert!(v.chunks(3).all(|p| (p[2] - 0.2).abs() < 1e-12));
-    assert!(d.key_missed(1).unwrap().to_vec().iter().all(|&m| m == 0));
-    assert!(d.key_missed(2).is_err());
+    assert!(d.key_missed(1.0).unwrap().to_vec().iter().all(|&m| m == 0));
+    assert!(d.key_missed(2.0).is_err());
 }
 
 #[wasm_bindgen_test]
 fn errors_carry_codes_and_lines() {
-    let e = parse_surface(&Uint8Array::from(&b"v 0 0 0\nv 1 q 0\n"[..]), "obj").err().unwrap();
+    let e = parse_surface(&Uint8Array::from(&b"v 0 0 0\nv 1 q 0\n"[..]), &JsValue::from_str("obj")).err().unwrap();
     let code = Reflect::get(&e, &JsValue::from_str("code")).unwrap();
     assert_eq!(code.as_string().unwrap(), "malformed-surface");
     assert_eq!(Reflect::get(&e, &JsValue::from_str("line")).unwrap().as_f64(), Some(2.0));
-    let e = parse_surface(&Uint8Array::from(&b""[..]), "stl").err().unwrap();
+    let e = parse_surface(&Uint8Array::from(&b""[..]), &JsValue::from_str("stl")).err().unwrap();
     assert_eq!(Reflect::get(&e, &JsValue::from_str("code")).unwrap().as_string().unwrap(), "unsupported-surface");
 }

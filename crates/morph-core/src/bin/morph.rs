@@ -19,6 +19,10 @@ use std::process::ExitCode;
 const USAGE: &str = "usage: morph solve|linear|arap PROBLEM.json [--method newton|lbfgs|gradient] \
 [--init linear|arap] [--steps N] [--start PATH.json] [-o PATH.json] [--quiet]";
 
+/// Largest `--start` path file read (a path at the problem limits, written with
+/// shortest round-trip floats, fits).
+const MAX_START_BYTES: usize = 512 * 1024 * 1024;
+
 struct Args {
     command: String,
     input: String,
@@ -60,12 +64,40 @@ fn parse_args(mut it: impl Iterator<Item = String>) -> Result<Args, String> {
     Ok(Args { command, input: input.ok_or("missing PROBLEM.json")?, output, opts, quiet, start })
 }
 
+/// Read a text file of at most `limit` bytes: the size is checked before reading (a
+/// regular file's length, then a bounded read for pipes and devices such as /dev/zero),
+/// and invalid UTF-8 is reported with its byte offset and line (both 1-based for lines,
+/// 0-based for bytes).
+fn read_text(path: &str, limit: usize) -> Result<String, String> {
+    use std::io::Read;
+    let file = std::fs::File::open(path).map_err(|e| format!("{path}: {e}"))?;
+    let too_large = |n: String| format!("{path}: input too large: {n} bytes, the limit is {limit}");
+    if let Ok(m) = file.metadata() {
+        if m.is_dir() {
+            return Err(format!("{path}: is a directory"));
+        }
+        if m.is_file() && m.len() > limit as u64 {
+            return Err(too_large(m.len().to_string()));
+        }
+    }
+    let mut bytes = Vec::new();
+    file.take(limit as u64 + 1).read_to_end(&mut bytes).map_err(|e| format!("{path}: {e}"))?;
+    if bytes.len() > limit {
+        return Err(too_large(format!("more than {limit}")));
+    }
+    String::from_utf8(bytes).map_err(|e| {
+        let at = e.utf8_error().valid_up_to();
+        let line = 1 + e.as_bytes()[..at].iter().filter(|&&c| c == b'\n').count();
+        format!("{path}: not UTF-8 text: invalid byte at offset {at} (0-based), line {line}")
+    })
+}
+
 fn run(args: &Args) -> Result<(), String> {
-    let text = std::fs::read_to_string(&args.input).map_err(|e| format!("{}: {e}", args.input))?;
+    let text = read_text(&args.input, morph_core::problem::MAX_TEXT_BYTES)?;
     let problem = Problem::from_json(&text).map_err(|e| format!("{}: {e}", args.input))?;
     let mut opts = args.opts.clone();
     if let Some(p) = &args.start {
-        let text = std::fs::read_to_string(p).map_err(|e| format!("{p}: {e}"))?;
+        let text = read_text(p, MAX_START_BYTES)?;
         opts.start = Some(parse_path_json(&text).map_err(|e| format!("{p}: {e}"))?.0);
     }
     let quiet = args.quiet;
@@ -112,7 +144,9 @@ fn run(args: &Args) -> Result<(), String> {
         }
     }
     if !solution.report.converged {
-        return Err("did not converge; the best path found was written".into());
+        // Exit 0 only with every number finite and every frame valid: the notes say which.
+        let why = solution.report.notes.join("; ");
+        return Err(format!("no valid converged result ({why}); the best path found was written"));
     }
     Ok(())
 }

@@ -430,7 +430,7 @@ pub(crate) fn blend_keys(maps: &[&[f64]], segment: usize, t: f64) -> Result<Vec<
     if maps.len() == 1 && segment == 0 {
         return Ok(maps[0].to_vec());
     }
-    if segment + 1 >= maps.len() {
+    if segment >= maps.len().saturating_sub(1) {
         return Err(MorphError::BadOption(format!("key segment {segment} is out of range ({} keys)", maps.len())));
     }
     let (a, b) = (maps[segment], maps[segment + 1]);

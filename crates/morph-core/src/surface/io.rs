@@ -239,7 +239,10 @@ pub fn parse_ply(bytes: &[u8]) -> Result<TriSurface, MorphError> {
     while pos < bytes.len() {
         let end = bytes[pos..].iter().position(|&c| c == b'\n').map(|i| pos + i).unwrap_or(bytes.len());
         let line = std::str::from_utf8(&bytes[pos..end])
-            .map_err(|_| malformed(f, Some(line_no + 1), None, "header is not text"))?
+            .map_err(|e| {
+                let bad = pos + e.valid_up_to();
+                malformed(f, Some(line_no + 1), Some(bad), format!("the header is not UTF-8 text (at byte {bad})"))
+            })?
             .trim_end_matches('\r');
         pos = (end + 1).min(bytes.len());
         line_no += 1;
@@ -261,13 +264,15 @@ pub fn parse_ply(bytes: &[u8]) -> Result<TriSurface, MorphError> {
                 });
             }
             Some("element") => {
-                let (Some(name), Some(count)) = (toks.get(1), toks.get(2).and_then(|c| c.parse::<usize>().ok())) else {
-                    return Err(bad("element needs a name and a count".into()));
+                let (Some(name), Some(count)) = (toks.get(1), toks.get(2).and_then(|c| c.parse::<u64>().ok())) else {
+                    return Err(bad("element needs a name and a whole-number count".into()));
                 };
-                if count > MAX_PLY_ITEMS {
-                    return Err(MorphError::TooLarge(format!("PLY element {name} has {count} items")));
+                if count > MAX_PLY_ITEMS as u64 {
+                    return Err(MorphError::TooLarge(format!(
+                        "PLY element {name} (line {line_no}) has {count} items, the limit is {MAX_PLY_ITEMS}"
+                    )));
                 }
-                elements.push(Element { name: name.to_string(), count, props: Vec::new() });
+                elements.push(Element { name: name.to_string(), count: count as usize, props: Vec::new() });
             }
             Some("property") => {
                 let el = elements.last_mut().ok_or_else(|| bad("property before any element".into()))?;
@@ -324,19 +329,28 @@ pub fn parse_ply(bytes: &[u8]) -> Result<TriSurface, MorphError> {
     let mut values: Vec<f64> = Vec::new();
 
     // One reader for both bodies: next scalar of type `ty`.
+    // The ASCII body is tokenised lazily, line by line: no token list as large as the file.
     enum Body<'a> {
-        Ascii { toks: Vec<(usize, &'a str)>, at: usize },
+        Ascii { lines: std::str::Lines<'a>, toks: std::str::SplitWhitespace<'a>, line: usize },
         Binary { bytes: &'a [u8], at: usize, le: bool },
     }
     impl Body<'_> {
         fn next(&mut self, ty: Scalar, f: SurfaceFormat) -> Result<f64, MorphError> {
             match self {
-                Body::Ascii { toks, at } => {
-                    let Some(&(line, tok)) = toks.get(*at) else {
-                        let line = toks.last().map(|t| t.0);
-                        return Err(malformed(f, line, None, "unexpected end of data"));
+                Body::Ascii { lines, toks, line } => {
+                    let tok = loop {
+                        if let Some(t) = toks.next() {
+                            break t;
+                        }
+                        match lines.next() {
+                            Some(l) => {
+                                *line += 1;
+                                *toks = l.split_whitespace();
+                            }
+                            None => return Err(malformed(f, Some(*line), None, "unexpected end of data")),
+                        }
                     };
-                    *at += 1;
+                    let line = *line;
                     let v: f64 =
                         tok.parse().map_err(|_| malformed(f, Some(line), None, format!("bad number {tok:?}")))?;
                     if !v.is_finite() || (!matches!(ty, Scalar::F32 | Scalar::F64) && v.fract() != 0.0) {
@@ -357,24 +371,26 @@ pub fn parse_ply(bytes: &[u8]) -> Result<TriSurface, MorphError> {
         }
         fn where_(&self) -> (Option<usize>, Option<usize>) {
             match self {
-                Body::Ascii { toks, at } => (toks.get(at.saturating_sub(1)).map(|t| t.0), None),
+                Body::Ascii { line, .. } => (Some(*line), None),
                 Body::Binary { at, .. } => (None, Some(*at)),
             }
         }
     }
     let mut body = if format == "ascii" {
-        let text = std::str::from_utf8(&bytes[pos..])
-            .map_err(|_| malformed(f, Some(line_no + 1), None, "body is not text"))?;
-        let toks = text
-            .lines()
-            .enumerate()
-            .flat_map(|(i, l)| l.split_whitespace().map(move |t| (line_no + 1 + i, t)))
-            .collect();
-        Body::Ascii { toks, at: 0 }
+        let text = std::str::from_utf8(&bytes[pos..]).map_err(|e| {
+            let bad = pos + e.valid_up_to();
+            let line = line_no + 1 + bytes[pos..bad].iter().filter(|&&c| c == b'\n').count();
+            malformed(f, Some(line), Some(bad), format!("the ASCII body is not UTF-8 text (at byte {bad})"))
+        })?;
+        Body::Ascii { lines: text.lines(), toks: "".split_whitespace(), line: line_no }
     } else {
         Body::Binary { bytes, at: pos, le: format == "le" }
     };
     for (ei, el) in elements.iter().enumerate() {
+        if el.props.is_empty() {
+            // No properties: its items hold no data (and must not cost a loop).
+            continue;
+        }
         for _ in 0..el.count {
             for (pi, p) in el.props.iter().enumerate() {
                 match p.list {
@@ -519,7 +535,10 @@ fn gltf_from_json(json: &[u8], bin: Option<&[u8]>, f: SurfaceFormat) -> Result<T
     let accessors = arr(&doc, "accessors");
     let meshes = arr(&doc, "meshes");
     let mesh = meshes.first().ok_or(MorphError::EmptySurface { key: None })?;
-    let uint = |v: &Value, k: &str| v.get(k).and_then(Value::as_u64).map(|x| x as usize);
+    // Saturating: a value beyond usize (wasm32) fails the range checks, it does not wrap.
+    let uint = |v: &Value, k: &str| v.get(k).and_then(Value::as_u64).map(|x| usize::try_from(x).unwrap_or(usize::MAX));
+    // Vertices and triangles read so far, over all primitives (bounded before allocating).
+    let total = std::cell::Cell::new((0u64, 0u64));
 
     // Accessor `a` as a list of rows of `comps` values.
     let read = |a: usize, want: &str| -> Result<(Vec<f64>, usize), MorphError> {
@@ -532,10 +551,21 @@ fn gltf_from_json(json: &[u8], bin: Option<&[u8]>, f: SurfaceFormat) -> Result<T
             return Err(bad(format!("accessor {a} has type {ty:?}, expected {want}")));
         }
         let comps = if want == "VEC3" { 3 } else { 1 };
-        let count = uint(acc, "count").ok_or_else(|| bad(format!("accessor {a} has no count")))?;
-        if count > super::MAX_SURFACE_SIZE {
-            return Err(MorphError::TooLarge(format!("glTF accessor {a} has {count} elements")));
+        let count =
+            acc.get("count").and_then(Value::as_u64).ok_or_else(|| bad(format!("accessor {a} has no count")))?;
+        let (nv, nt) = total.get();
+        let (sum, what) = match want {
+            "VEC3" => (nv + count, "vertices"),
+            _ => (nt + count / 3, "triangles"),
+        };
+        if sum > super::MAX_SURFACE_SIZE as u64 {
+            return Err(MorphError::TooLarge(format!(
+                "glTF accessor {a} has {count} elements: {sum} {what} in all, the limit is {}",
+                super::MAX_SURFACE_SIZE
+            )));
         }
+        total.set(if want == "VEC3" { (sum, nt) } else { (nv, sum) });
+        let count = count as usize;
         let ct = uint(acc, "componentType").unwrap_or(0);
         let (scalar, size) = match ct {
             5121 => (Scalar::U8, 1),
@@ -552,8 +582,9 @@ fn gltf_from_json(json: &[u8], bin: Option<&[u8]>, f: SurfaceFormat) -> Result<T
             return Err(bad(format!("accessor {a}: float indices")));
         }
         let Some(vi) = uint(acc, "bufferView") else {
-            // No buffer view: all zeros (glTF allows it).
-            return Ok((vec![0.0; count * comps], comps));
+            // glTF allows it (all zeros), but zero data is no surface, and reading it would
+            // cost memory the file does not pay for.
+            return Err(unsupported(f, format!("accessor {a} has no bufferView (all its values would be 0)")));
         };
         let view = views.get(vi).ok_or_else(|| bad(format!("bufferView {vi} does not exist")))?;
         let bi = uint(view, "buffer").ok_or_else(|| bad(format!("bufferView {vi} has no buffer")))?;

@@ -83,6 +83,8 @@ use crate::error::MorphError;
 pub const MAX_SURFACE_RESOLUTION: usize = 256;
 /// Most vertices or triangles of a fine surface.
 pub const MAX_SURFACE_SIZE: usize = 20_000_000;
+/// Largest surface file accepted by the readers, in bytes (256 MiB).
+pub const MAX_SURFACE_BYTES: usize = 256 * 1024 * 1024;
 
 /// A triangle surface: x, y, z per vertex and vertex indices per triangle.
 #[derive(Clone, Debug, PartialEq)]
@@ -113,14 +115,14 @@ impl TriSurface {
             )));
         }
         let bad =
-            |m: String| MorphError::MalformedSurface { format: "surface".into(), line: None, byte: None, message: m };
+            |m: String| MorphError::MalformedSurface { format: String::new(), line: None, byte: None, message: m };
         if let Some(i) = positions.iter().position(|v| !v.is_finite()) {
-            return Err(bad(format!("vertex {} has a non-finite coordinate", i / 3)));
+            return Err(bad(format!("vertex {} (0-based) has a non-finite coordinate", i / 3)));
         }
         if let Some((t, i)) =
             triangles.iter().enumerate().find_map(|(t, tri)| tri.iter().find(|&&i| i as usize >= n).map(|&i| (t, i)))
         {
-            return Err(bad(format!("triangle {t} refers to vertex {i}, but there are only {n}")));
+            return Err(bad(format!("triangle {t} refers to vertex {i}, but there are only {n} (0-based)")));
         }
         Ok(TriSurface { positions, triangles })
     }
