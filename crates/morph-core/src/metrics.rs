@@ -47,34 +47,68 @@ pub struct Metrics {
     pub detour: Vec<f64>,
 }
 
-/// The smallest element area ÷ that element's key-0 area over all frames of `path`, and
-/// the (frame, element) where it occurs (det J and area of a collapsed element are ≤ 0).
-pub fn smallest_area_ratio(mesh: &Mesh, path: &Path) -> (f64, usize, usize) {
+/// Element sizes (area; a shell's mid-surface area) of every frame, `n_quads` per frame.
+pub fn element_areas(mesh: &Mesh, path: &Path) -> Vec<f64> {
     let mut e = vec![0.0; mesh.kind.element_dofs()];
-    let mut size = |x: &[f64], q: usize| {
-        mesh.gather(x, q, &mut e);
-        area_of(mesh.kind, &e)
-    };
-    let source: Vec<f64> = (0..mesh.quads.len()).map(|q| size(path.frame(0), q)).collect();
-    let mut least = (f64::INFINITY, 0, 0);
+    let mut out = Vec::with_capacity(path.n_frames * mesh.quads.len());
     for f in 0..path.n_frames {
-        for (q, &a0) in source.iter().enumerate() {
-            let r = size(path.frame(f), q) / a0;
-            if r < least.0 {
-                least = (r, f, q);
-            }
+        for q in 0..mesh.quads.len() {
+            mesh.gather(path.frame(f), q, &mut e);
+            out.push(area_of(mesh.kind, &e));
+        }
+    }
+    out
+}
+
+/// Per frame and element of a path through `n_keys` keys (`areas` from
+/// [`element_areas`]): the blend (1 − t)·aₖ + t·aₖ₊₁ of the element's areas in its
+/// segment's two keys, the area it would have if it changed evenly.
+pub fn blended_key_areas(areas: &[f64], n_quads: usize, n_keys: usize) -> Vec<f64> {
+    let n_frames = areas.len() / n_quads.max(1);
+    let steps = (n_frames - 1) / (n_keys - 1).max(1);
+    let key = |k: usize, q: usize| areas[k * steps * n_quads + q];
+    let mut out = Vec::with_capacity(areas.len());
+    for f in 0..n_frames {
+        let k = (f / steps.max(1)).min(n_keys.saturating_sub(2));
+        let t = (f - k * steps) as f64 / steps.max(1) as f64;
+        for q in 0..n_quads {
+            out.push(if k + 1 < n_keys { (1.0 - t) * key(k, q) + t * key(k + 1, q) } else { key(k, q) });
+        }
+    }
+    out
+}
+
+/// The smallest element area ÷ that element's key-0 area over all frames of `path`, and
+/// the (frame, element) where it occurs (a collapsed element's area is ≤ 0).
+pub fn smallest_area_ratio(mesh: &Mesh, path: &Path) -> (f64, usize, usize) {
+    let nq = mesh.quads.len();
+    let areas = element_areas(mesh, path);
+    let mut least = (f64::INFINITY, 0, 0);
+    for (i, &a) in areas.iter().enumerate() {
+        let r = a / areas[i % nq];
+        if r < least.0 {
+            least = (r, i / nq, i % nq);
         }
     }
     least
 }
 
-/// The report's note when an element of the path falls below [`COLLAPSE_RATIO`] of its
-/// key-0 area; frames and quads numbered from 0, as the app's scrubber shows frames.
-pub fn collapse_note((ratio, frame, quad): (f64, usize, usize), n_frames: usize) -> Option<String> {
+/// The report's note when an element of a path through `n_keys` keys falls below
+/// [`COLLAPSE_RATIO`] of the area it would have if it changed evenly between its keys
+/// (not of key A's: a key that is itself small is not a collapse); frames and quads are
+/// numbered from 0, as the app's scrubber shows frames.
+pub fn collapse_note(mesh: &Mesh, path: &Path, n_keys: usize) -> Option<String> {
+    let nq = mesh.quads.len();
+    let areas = element_areas(mesh, path);
+    let blend = blended_key_areas(&areas, nq, n_keys);
+    let (i, ratio) = areas.iter().zip(&blend).map(|(a, b)| a / b).enumerate().min_by(|x, y| x.1.total_cmp(&y.1))?;
     (ratio < COLLAPSE_RATIO).then(|| {
         format!(
-            "near collapse: in frame {frame} (of 0–{}) quad {quad} (0-based) keeps only {:.1} % of its area in key A",
-            n_frames - 1,
+            "near collapse: in frame {} (of 0–{}) quad {} (0-based) keeps only {:.1} % of the area it has between \
+             its keys",
+            i / nq,
+            path.n_frames - 1,
+            i % nq,
             100.0 * ratio.max(0.0)
         )
     })
@@ -183,48 +217,21 @@ pub fn compute(problem: &Problem, step: StepEnergy, path: &Path) -> Metrics {
     let f = Functional::new(&problem.material, mesh.kind, step);
     let nq = mesh.quads.len();
     let mut e = vec![0.0; mesh.kind.element_dofs()];
-    let size = |x: &[f64], q: usize, e: &mut [f64]| {
-        mesh.gather(x, q, e);
-        area_of(mesh.kind, e)
-    };
-    let source: Vec<f64> = (0..nq).map(|q| size(path.frame(0), q, &mut e)).collect();
-    let n_keys = problem.keys.len();
-    let steps = (path.n_frames - 1) / (n_keys - 1).max(1);
-    let key_areas: Vec<Vec<f64>> =
-        (0..n_keys).map(|k| (0..nq).map(|q| size(path.frame(k * steps), q, &mut e)).collect()).collect();
-    let mut area_change = Vec::with_capacity(nq * path.n_frames);
+    let areas = element_areas(mesh, path);
+    let blend = blended_key_areas(&areas, nq, problem.keys.len());
+    let area_change: Vec<f64> = areas.iter().zip(&blend).map(|(a, b)| a / b - 1.0).collect();
     let mut inverted = Vec::with_capacity(nq * path.n_frames);
     let mut min_area_ratio = Vec::with_capacity(path.n_frames);
-    let mut smallest_area_ratio = (f64::INFINITY, 0, 0);
     for fr in 0..path.n_frames {
-        let x = path.frame(fr);
-        let (k, t) = match steps {
-            0 => (0, 0.0),
-            _ => (
-                (fr / steps).min(n_keys.saturating_sub(2)),
-                (fr - (fr / steps).min(n_keys.saturating_sub(2)) * steps) as f64 / steps as f64,
-            ),
-        };
-        let mut least = f64::INFINITY;
-        for (q, &a0) in source.iter().enumerate() {
-            let a = size(x, q, &mut e);
-            let blend = match key_areas.get(k + 1) {
-                Some(next) => (1.0 - t) * key_areas[k][q] + t * next[q],
-                None => key_areas[k][q],
-            };
-            area_change.push(a / blend - 1.0);
-            let ratio = a / a0;
-            if ratio < least {
-                least = ratio;
-                if ratio < smallest_area_ratio.0 {
-                    smallest_area_ratio = (ratio, fr, q);
-                }
-            }
+        let row = &areas[fr * nq..(fr + 1) * nq];
+        min_area_ratio.push(row.iter().zip(&areas[..nq]).map(|(a, a0)| a / a0).fold(f64::INFINITY, f64::min));
+        for q in 0..nq {
+            mesh.gather(path.frame(fr), q, &mut e);
             let det = min_gauss_det_of(mesh.kind, &e);
             inverted.push(u8::from(det.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater)));
         }
-        min_area_ratio.push(least);
     }
+    let smallest_area_ratio = smallest_area_ratio(mesh, path);
     let energy_density = element_energy_density(mesh, f, &path.coords, path.n_frames);
     let step_energy = step_energies_or_inf(mesh, f, &path.coords, path.n_frames);
     let worst_area_change = area_change.iter().fold(0.0f64, |m, v| m.max(v.abs()));

@@ -577,10 +577,22 @@ fn solve_in_units(
     apply_centroid_gauge(mesh, &mut path, &problem.keys, steps, &problem.pins);
     let step_energy = step_energies_or_inf(mesh, f, &path.coords, path.n_frames);
     // Converged: every level that led to the returned path passed its test.
-    let converged = reports[first_used..].iter().all(|r| r.stop.is_success());
-    if !converged {
+    let levels_converged = reports[first_used..].iter().all(|r| r.stop.is_success());
+    // No false success: every reported number finite and every frame valid (a step's
+    // energy is finite only when its reference frame has no collapsed or inverted element).
+    let finite = step_energy.iter().all(|e| e.is_finite())
+        && reports[first_used..].iter().all(|r| r.energy.is_finite() && r.gradient_norm.is_finite());
+    if !levels_converged {
         notes.push("some level did not reach its convergence test; the path is the best found".into());
     }
+    if !finite {
+        notes.push(
+            "the path has a collapsed or inverted frame, or a non-finite energy or gradient norm: it is not a valid \
+             morph"
+                .into(),
+        );
+    }
+    let converged = levels_converged && finite;
     if let Some(l) = reports[first_used..].iter().rev().find(|r| r.stop == StopReason::Stationary) {
         notes.push(format!(
             "at {} steps the solve stopped where U is stationary but not convex (a saddle or a flat valley): \
@@ -594,7 +606,7 @@ fn solve_in_units(
         notes.extend(crate::metrics::paper_notes(&smoothness, &detour));
     }
     let smallest_area_ratio = crate::metrics::smallest_area_ratio(mesh, &path);
-    notes.extend(crate::metrics::collapse_note(smallest_area_ratio, path.n_frames));
+    notes.extend(crate::metrics::collapse_note(mesh, &path, problem.keys.len()));
     let report = SolveReport {
         method: opts.method,
         init,
@@ -661,8 +673,9 @@ fn run_levels(
         let mut obj = Objective::new(mesh, f, frames, &fm, std::mem::take(&mut path.coords));
         (obj.zero_energy, obj.zero_gradient) = (scale.zero_energy(), scale.zero_gradient());
         let mut factorizations = 0;
+        let mut user_cancelled = false;
         let mut cb = |it: &IterInfo| {
-            progress(&Progress {
+            let go = progress(&Progress {
                 level: first + li,
                 n_levels,
                 steps: s,
@@ -671,20 +684,22 @@ fn run_levels(
                 energy: it.energy,
                 gradient_norm: it.gradient_norm,
                 level_path: None,
-            })
+            });
+            user_cancelled |= !go;
+            go
         };
-        let outcome = match opts.method {
-            Method::Newton => {
-                let pattern = HessianPattern::new(mesh, frames, &fm);
-                newton::minimize(&mut obj, &pattern, &newton_settings, &mut factorizations, &mut cb)
+        let pattern = (opts.method == Method::Newton).then(|| HessianPattern::new(mesh, frames, &fm));
+        let outcome = match (opts.method, &pattern) {
+            (Method::Newton, Some(pattern)) => {
+                newton::minimize(&mut obj, pattern, &newton_settings, &mut factorizations, &mut cb)
             }
-            Method::Lbfgs => lbfgs::minimize(&mut obj, &opts.first_order, &mut cb),
-            Method::Gradient => gradient::minimize(&mut obj, &opts.first_order, &mut cb),
+            (Method::Lbfgs, _) => lbfgs::minimize(&mut obj, &opts.first_order, &mut cb),
+            _ => gradient::minimize(&mut obj, &opts.first_order, &mut cb),
+        };
+        let Some(outcome) = outcome else {
+            return Err(if user_cancelled { MorphError::Cancelled } else { failure(&mut obj, pattern.as_ref(), s) });
         };
         path.coords = obj.coords;
-        let Some(outcome) = outcome else {
-            return Err(MorphError::Cancelled);
-        };
         reports.push(LevelReport {
             steps: s,
             frames,
@@ -717,6 +732,35 @@ fn run_levels(
     Ok((path, reports, false))
 }
 
+/// Why an optimiser stopped without a result when the caller did not cancel: U, ∇U or
+/// (Newton, `pattern`) the Hessian undefined at its last point (`UndefinedEnergy`), else
+/// Newton's factorisation could not be set up (`FactorizationFailed`, its only other
+/// failure).
+fn failure(obj: &mut Objective, pattern: Option<&HessianPattern>, steps: usize) -> MorphError {
+    let x = obj.unknowns();
+    let mut g = vec![0.0; x.len()];
+    let undefined = |what: &str| {
+        MorphError::UndefinedEnergy(format!(
+            "at {steps} steps per key segment, {what} is NaN or infinite (an element collapsed, or its numbers \
+             overflowed or underflowed: coordinates very large or very small?)"
+        ))
+    };
+    if obj.gradient(&x, &mut g).is_none() {
+        return undefined("U or its gradient");
+    }
+    if let Some(p) = pattern {
+        let mut values = vec![0.0; p.row_idx.len()];
+        if obj.hessian(p, &x, &mut g, &mut values).is_none() {
+            return undefined("the Hessian of U");
+        }
+    }
+    MorphError::FactorizationFailed(format!(
+        "at {steps} steps per key segment, with {} unknowns: the sparse Cholesky factorisation could not be set up \
+         (out of memory?)",
+        x.len()
+    ))
+}
+
 /// A baseline path (linear blend or ARAP) with its energy under the same functional.
 pub fn baseline(problem: &Problem, which: Init, steps: Option<usize>) -> Result<Solution, MorphError> {
     let t0 = now_ms();
@@ -737,20 +781,22 @@ pub fn baseline(problem: &Problem, which: Init, steps: Option<usize>) -> Result<
     let f = Functional::new(&problem.material, problem.mesh.kind, step);
     let mut notes = Vec::new();
     let step_energy = step_energies_or_inf(&problem.mesh, f, &path.coords, path.n_frames);
-    if step_energy.iter().any(|e| !e.is_finite()) {
+    let finite = step_energy.iter().all(|e| e.is_finite());
+    if !finite {
         notes.push("a frame has a collapsed or inverted element: its energy is infinite".into());
     }
     let energy = step_energy.iter().sum();
     let smoothness = crate::metrics::smoothness(&problem.mesh, &path, problem.keys.len());
     let detour = crate::metrics::detour(&problem.mesh, &path, problem.keys.len());
     let smallest = crate::metrics::smallest_area_ratio(&problem.mesh, &path);
-    notes.extend(crate::metrics::collapse_note(smallest, path.n_frames));
+    notes.extend(crate::metrics::collapse_note(&problem.mesh, &path, problem.keys.len()));
     let report = SolveReport {
         method: Method::Newton,
         init: which,
         energy: step,
         levels: Vec::new(),
-        converged: true,
+        // A baseline is not optimised: "converged" says only that it is a valid path.
+        converged: finite,
         total_ms: now_ms() - t0,
         smoothness,
         detour,
