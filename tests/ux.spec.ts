@@ -148,10 +148,18 @@ test('building a mesh: neutral next-step hints in the editor’s numbering, no r
   await expect(hint).toHaveText('2 points (5, 6) in no quad yet: place 2 more, then choose “Quad” and click four points to join them.');
   await expect(red).toHaveCount(0);
   await expect(page.locator('body')).toHaveAttribute('data-error', 'incomplete');
-  for (const [w, h] of SIZES.slice(0, 2)) {
+  for (const [w, h] of SIZES) {
     await page.setViewportSize({ width: w, height: h });
     await page.screenshot({ path: `${ARTIFACTS}/ux/editor-hint-${w}.png` });
   }
+  // Reloaded half-built: the editor opens with the same hint; the view says why it is empty.
+  await page.setViewportSize({ width: 1280, height: 800 });
+  await page.reload();
+  await expect(page.locator('body')).toHaveAttribute('data-mode', 'edit');
+  await expect(hint).toContainText('2 points (5, 6) in no quad yet');
+  await expect(page.locator('#view-label')).toContainText('Nothing solved yet');
+  await expect(red).toHaveCount(0);
+  await page.screenshot({ path: `${ARTIFACTS}/ux/editor-reloaded-1280.png` });
 });
 
 /** Controls that stick out of the viewport (the demo row scrolls inside itself). */

@@ -252,7 +252,7 @@ function showError(message: string, code: string, where: { quad?: number; node?:
   if (code === 'incomplete') {
     // A normal step while picking point pairs, not a failure: the panes say what is next.
     panel.setStatus(message, 'info');
-    if (shown) $('#view-label').textContent = 'The last solved path: finish your mesh in the editor to solve it';
+    $('#view-label').textContent = shown ? 'The last solved path: finish your mesh in the editor to solve it' : 'Nothing solved yet: finish your mesh in the editor (the hint above the panes says what is next)';
     editor.setError(null);
     bannerBox.clear('solve');
     return;
@@ -738,8 +738,10 @@ if (saved) {
   syncControls();
   setMode('morph');
   document.body.dataset.restored = 'true';
-  if (M.isIncomplete(restored)) setMode('edit');
-  else void resume(restored, spec);
+  if (M.isIncomplete(restored)) {
+    setMode('edit');
+    showError(restored.message, 'incomplete', restored);
+  } else void resume(restored, spec);
 } else {
   setMode('morph');
   loadDemo('bar-arch');
