@@ -173,7 +173,7 @@ test('compare: physics, linear blend and ARAP side by side, with energy and wors
   await solved(page, 2);
   await page.click('[data-mode=compare]');
   await expect(page.locator('body')).toHaveAttribute('data-compare', 'ready');
-  const caps = page.locator('#compare figcaption');
+  const caps = page.locator('#compare figure:not([hidden]) figcaption');
   await expect(caps).toHaveCount(3);
   const phys = Number(await caps.nth(0).getAttribute('data-energy'));
   const lin = Number(await caps.nth(1).getAttribute('data-energy'));
