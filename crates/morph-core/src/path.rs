@@ -54,7 +54,7 @@ use crate::problem::{check_steps, Problem};
 use crate::solve::lbfgs::FirstOrderSettings;
 use crate::solve::newton::NewtonSettings;
 use crate::solve::objective::Objective;
-use crate::solve::{gradient, lbfgs, newton, Init, IterInfo, LevelReport, Method, SolveReport, StopReason};
+use crate::solve::{budget, gradient, lbfgs, newton, Init, IterInfo, LevelReport, Method, SolveReport, StopReason};
 
 /// Frames in a path through `n_keys` keys with `steps` per segment.
 pub fn frame_count(n_keys: usize, steps: usize) -> usize {
@@ -299,6 +299,9 @@ pub fn solve(
     let t0 = now_ms();
     let steps = opts.steps.unwrap_or(problem.steps);
     check_steps(problem.keys.len(), problem.mesh.n_nodes, steps)?;
+    if opts.method == Method::Newton {
+        check_work(problem, steps)?;
+    }
     let mesh = &problem.mesh;
     let plane = mesh.kind == ElementKind::Plane;
     let (lam, mu) = problem.material.lame(mesh.kind);
@@ -504,6 +507,47 @@ fn run_levels(
         }
     }
     Ok((path, reports, false))
+}
+
+/// Newton's factor at `steps` per key segment, estimated as [`budget`] describes:
+/// (unknowns, entries, bytes).
+pub fn work_estimate(problem: &Problem, steps: usize) -> Result<(usize, f64, f64), MorphError> {
+    let mesh = &problem.mesh;
+    let fixed = fixed_coordinates(mesh, &problem.pins);
+    let free_frames = |s: usize| fixed_frames(&problem.keys, s).iter().filter(|&&f| !f).count();
+    let per_frame = mesh.node_dofs() * mesh.n_nodes - fixed.len();
+    let unknowns = free_frames(steps) * per_frame;
+    let banded = unknowns as f64 * 4.0 * per_frame as f64;
+    let bytes = |entries: f64| (unknowns, entries, entries * budget::BYTES_PER_ENTRY);
+    if banded * budget::BYTES_PER_ENTRY <= budget::MAX_FACTOR_BYTES {
+        return Ok(bytes(banded));
+    }
+    // The finest ladder level small enough to analyse (the final one when it is).
+    let levels = ladder(steps);
+    let probe = levels.iter().rev().copied().find(|&s| free_frames(s) * per_frame <= budget::PROBE_UNKNOWNS);
+    let probe = probe.unwrap_or(levels[0]);
+    let frames = frame_count(problem.keys.len(), probe);
+    let fm = FreeMap::new(mesh.n_nodes, mesh.node_dofs(), frames, &fixed_frames(&problem.keys, probe), &fixed);
+    let entries = budget::factor_entries(&HessianPattern::new(mesh, frames, &fm)).ok_or_else(|| {
+        MorphError::FactorizationFailed(format!("the symbolic analysis at {probe} steps per key segment failed"))
+    })?;
+    let ratio = free_frames(steps) as f64 / free_frames(probe).max(1) as f64;
+    Ok(bytes(entries as f64 * ratio * ratio))
+}
+
+/// `WorkTooLarge` when Newton's factor at `steps` would exceed [`budget::MAX_FACTOR_BYTES`].
+fn check_work(problem: &Problem, steps: usize) -> Result<(), MorphError> {
+    let (unknowns, entries, bytes) = work_estimate(problem, steps)?;
+    if bytes > budget::MAX_FACTOR_BYTES {
+        let gib = |b: f64| b / (1024.0 * 1024.0 * 1024.0);
+        return Err(MorphError::WorkTooLarge(format!(
+            "{unknowns} unknowns at {steps} steps per key segment: Newton's sparse factor would hold about \
+             {entries:.3e} entries ({:.1} GiB), the limit is {:.1} GiB; use fewer steps or a coarser mesh",
+            gib(bytes),
+            gib(budget::MAX_FACTOR_BYTES)
+        )));
+    }
+    Ok(())
 }
 
 /// Why an optimiser stopped without a result when the caller did not cancel: U, ∇U or

@@ -149,3 +149,36 @@ fn the_cli_checks_the_size_before_reading() {
     assert!(err.contains("offset 18") && err.contains("line 2"), "{err}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Random byte edits and cuts of the corpus's surface files: each read ends fast, with a
+/// surface or a named error (`MORPH_FUZZ_SCALE` multiplies the 300 cases).
+#[test]
+fn mutated_corpus_surfaces_are_fast() {
+    let files: Vec<(Vec<u8>, SurfaceFormat)> = corpus()
+        .into_iter()
+        .filter_map(|f| {
+            let format = SurfaceFormat::from_name(f.extension()?.to_str()?).ok()?;
+            Some((std::fs::read(&f).ok()?, format))
+        })
+        .collect();
+    let scale = std::env::var("MORPH_FUZZ_SCALE").ok().and_then(|v| v.parse::<u64>().ok()).unwrap_or(1);
+    let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+    let mut next = move || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        seed
+    };
+    for _ in 0..300 * scale {
+        let (mut bytes, format) = files[next() as usize % files.len()].clone();
+        for _ in 0..1 + next() % 6 {
+            let i = next() as usize % bytes.len();
+            // Digits more often than not: they turn counts into larger counts.
+            bytes[i] = if next() % 2 == 0 { b'0' + (next() % 10) as u8 } else { next() as u8 };
+        }
+        bytes.truncate(bytes.len() - next() as usize % (bytes.len() / 4 + 1));
+        let t0 = Instant::now();
+        let _ = parse_surface(&bytes, format);
+        assert!(t0.elapsed() < Duration::from_millis(500), "{:?}: {:?}", String::from_utf8_lossy(&bytes), t0.elapsed());
+    }
+}

@@ -272,8 +272,15 @@ fn raw_json(r: &Raw) -> Option<String> {
     )
 }
 
+/// Cases per property: the base count times `MORPH_FUZZ_SCALE` (default 1; the README's
+/// longer run sets it to 100).
+fn cases(base: u32) -> u32 {
+    let k = std::env::var("MORPH_FUZZ_SCALE").ok().and_then(|v| v.parse::<u32>().ok()).unwrap_or(1);
+    base.saturating_mul(k.max(1))
+}
+
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 1000, max_shrink_iters: 2000, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: cases(1000), max_shrink_iters: 2000, ..ProptestConfig::default() })]
 
     /// Random byte edits of the JSON text.
     #[test]
@@ -318,6 +325,33 @@ proptest! {
     #[test]
     fn junk_never_panics(text in "[\\[\\]{}\",:0-9a-z .eE+-]{0,48}") {
         let _ = check_parse(&text);
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: cases(40), max_shrink_iters: 100, ..ProptestConfig::default() })]
+
+    /// Whatever the edits let through solves (at 4 steps) without a false success: a
+    /// converged report has every number finite and no collapsed or inverted frame, and a
+    /// failure is a named error, never `cancelled` (nobody cancels here).
+    #[test]
+    fn accepted_edits_solve_without_false_success(edits in proptest::collection::vec(edit(), 1..4)) {
+        use morph_core::path::{solve, SolveOptions};
+        let r = apply(&edits);
+        if let Ok(p) = Problem::new(r.quads, r.keys, r.material, r.steps, r.pins) {
+            let opts = SolveOptions { steps: Some(4), ..SolveOptions::default() };
+            match solve(&p, &opts, &mut |_| true) {
+                Ok(sol) if sol.report.converged => {
+                    prop_assert!(sol.energy.is_finite() && sol.step_energy.iter().all(|e| e.is_finite()));
+                    prop_assert!(sol.report.levels.iter().all(|l| l.energy.is_finite() && l.gradient_norm.is_finite()));
+                    let m = morph_core::metrics::compute(&p.mesh, &p.material, &sol.path);
+                    prop_assert_eq!(m.inverted_count, 0);
+                    prop_assert!(m.area_change.iter().all(|v| v.is_finite()));
+                }
+                Ok(_) => {}
+                Err(e) => prop_assert_ne!(e.code(), "cancelled", "{}", e),
+            }
+        }
     }
 }
 

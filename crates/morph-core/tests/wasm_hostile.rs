@@ -257,3 +257,109 @@ fn thousands_of_errors_leave_the_instance_working() {
     let r = solve_problem_text(&js(BAR), &js(r#"{"steps":4}"#), None, None).unwrap();
     assert!(r.energy().is_finite());
 }
+
+/// A small deterministic generator (xorshift64).
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> u64 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        self.0
+    }
+    fn below(&mut self, n: u64) -> u64 {
+        self.next() % n
+    }
+}
+
+/// A hostile JS value: wrong types, fake arrays, typed arrays of every kind with random
+/// lengths and contents (huge, NaN, negative), callbacks that cancel or throw.
+fn hostile(r: &mut Rng) -> JsValue {
+    let len = r.below(40) as u32;
+    let num = |r: &mut Rng| match r.below(6) {
+        0 => f64::NAN,
+        1 => f64::INFINITY,
+        2 => -1.0,
+        3 => 4294967295.0,
+        4 => 1e300,
+        _ => r.below(30) as f64,
+    };
+    match r.below(14) {
+        0 => JsValue::UNDEFINED,
+        1 => JsValue::NULL,
+        2 => JsValue::TRUE,
+        3 => JsValue::from_f64(num(r)),
+        4 => js(["", "{", "{\"steps\":2}", "{\"steps\":1e9}", "{\"dim\":3}", "{\"pins\":[99999]}", "obj", "linear"]
+            [r.below(8) as usize]),
+        5 => fake_array(),
+        6 => js_sys::Array::of2(&JsValue::from(1), &js("x")).into(),
+        7 => Uint32Array::from(
+            &(0..len).map(|_| if r.below(4) == 0 { u32::MAX } else { r.below(30) as u32 }).collect::<Vec<_>>()[..],
+        )
+        .into(),
+        8 => Float64Array::from(&(0..len).map(|_| num(r)).collect::<Vec<_>>()[..]).into(),
+        9 => Uint8Array::from(&(0..len).map(|_| r.next() as u8).collect::<Vec<_>>()[..]).into(),
+        10 => js_sys::Int32Array::new_with_length(len).into(),
+        11 => js_sys::Function::new_no_args("return false;").into(),
+        12 => js_sys::Function::new_no_args("throw 1;").into(),
+        _ => Object::new().into(),
+    }
+}
+
+/// Random hostile arguments (each replacing a good one with probability ½) for every
+/// export: each call returns a value or throws an Error with a `code`; a trap would end
+/// the test run. Then the instance still solves.
+#[wasm_bindgen_test]
+fn random_hostile_arguments_never_trap() {
+    let (q, k) = bar();
+    let key0 = Float64Array::from(&k.to_vec()[..48]);
+    let o = svg_outline(&js("M-0.1,-0.6 H7.1 V0.6 H-0.1 Z"), 1e-3, 0.0).unwrap();
+    let d =
+        build_detail(&q, &key0, 1.0, &o.points(), &o.ring_sizes(), &Uint32Array::from(&[1u32][..]), &js("")).unwrap();
+    let mut r = Rng(0x2545_f491_4f6c_dd1d);
+    let mut codes = std::collections::BTreeMap::new();
+    for _ in 0..400 {
+        let mut pick = |good: &JsValue, r: &mut Rng| if r.below(2) == 0 { hostile(r) } else { good.clone() };
+        let n = [2.0, -1.0, f64::NAN, 1.5, 70.0][r.below(5) as usize];
+        let idx = [0.0, -1.0, 1.0, f64::NAN, 1e10][r.below(5) as usize];
+        let opts = js(r#"{"steps":2}"#);
+        let res: Result<(), JsValue> = match r.below(9) {
+            0 => {
+                solve(&pick(&q, &mut r), &pick(&k, &mut r), n, &pick(&opts, &mut r), Some(hostile(&mut r))).map(|_| ())
+            }
+            1 => validate(&pick(&q, &mut r), &pick(&k, &mut r), n, &pick(&opts, &mut r)),
+            2 => baseline(&pick(&q, &mut r), &pick(&k, &mut r), n, &pick(&opts, &mut r), &pick(&js("linear"), &mut r))
+                .map(|_| ()),
+            3 => solve_problem_text(
+                &pick(&js(BAR), &mut r),
+                &pick(&opts, &mut r),
+                Some(hostile(&mut r)),
+                Some(hostile(&mut r)),
+            )
+            .map(|_| ()),
+            4 => parse_surface(&hostile(&mut r), &pick(&js("ply"), &mut r)).map(|_| ()),
+            5 => default_directors(&pick(&q, &mut r), &hostile(&mut r), idx).map(|_| ()),
+            6 => d.blend(idx, [0.5, f64::NAN, -1.0][r.below(3) as usize]).map(|_| ()),
+            7 => d.outline_at(&pick(&key0, &mut r), idx, 0.5).map(|_| ()),
+            _ => build_detail(
+                &pick(&q, &mut r),
+                &pick(&key0, &mut r),
+                n,
+                &hostile(&mut r),
+                &hostile(&mut r),
+                &hostile(&mut r),
+                &pick(&js(""), &mut r),
+            )
+            .map(|_| ()),
+        };
+        if let Err(e) = res {
+            let c = code(&e);
+            assert!(!c.starts_with("no code"), "{c}");
+            *codes.entry(c).or_insert(0) += 1;
+        }
+    }
+    // The values reach past the type checks into the named errors of the core.
+    assert!(codes.len() >= 5, "{codes:?}");
+    still_works();
+}

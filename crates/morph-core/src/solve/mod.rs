@@ -95,6 +95,7 @@ pub struct SolveReport {
     pub notes: Vec<String>,
 }
 
+pub mod budget;
 pub mod gradient;
 pub mod lbfgs;
 pub mod newton;
