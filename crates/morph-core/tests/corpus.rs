@@ -182,3 +182,14 @@ fn mutated_corpus_surfaces_are_fast() {
         assert!(t0.elapsed() < Duration::from_millis(500), "{:?}: {:?}", String::from_utf8_lossy(&bytes), t0.elapsed());
     }
 }
+
+/// Messages name the culprit once, in 0-based numbering ("malformed surface surface" before).
+#[test]
+fn surface_messages_name_the_culprit() {
+    use morph_core::surface::TriSurface;
+    let e = TriSurface::new(vec![0.0, 0.0, 0.0, 1.0, f64::NAN, 0.0, 0.0, 1.0, 0.0], vec![[0, 1, 2]]).unwrap_err();
+    assert_eq!(e.to_string(), "malformed surface: vertex 1 (0-based) has a non-finite coordinate");
+    let ply = b"ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 \xff\n";
+    let e = parse_surface(ply, SurfaceFormat::Ply).unwrap_err();
+    assert!(e.to_string().contains("at line 11") && e.to_string().contains("byte 164"), "{e}");
+}

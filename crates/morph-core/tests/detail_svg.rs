@@ -206,3 +206,37 @@ fn empty_and_degenerate_outlines_and_bad_flattening() {
     let o = Outline::new(vec![vec![[0.0, 0.0], [0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 0.0]]]).unwrap();
     assert_eq!(o.rings[0].len(), 3);
 }
+
+/// Random path data (commands, numbers huge, tiny and malformed, arcs, flags): parsing
+/// ends fast with an outline or a named error, never a panic (`MORPH_FUZZ_SCALE`
+/// multiplies the 500 cases).
+#[test]
+fn random_path_data_never_panics_and_ends_fast() {
+    const TOKENS: [&str; 24] = [
+        "M", "m", "L", "l", "H", "h", "V", "v", "C", "c", "S", "s", "Q", "q", "T", "t", "A", "a", "Z", " ", ",", "-",
+        ".", "e",
+    ];
+    const NUMBERS: [&str; 10] = ["0", "1", "-2.5", "1e308", "1e-308", "3.", ".5.5", "1e999", "NaN", "4096"];
+    let scale = std::env::var("MORPH_FUZZ_SCALE").ok().and_then(|v| v.parse::<u64>().ok()).unwrap_or(1);
+    let mut seed = 0x853c_49e6_748f_ea9bu64;
+    let mut next = move |n: u64| {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        (seed % n) as usize
+    };
+    for _ in 0..500 * scale {
+        let mut d = String::from("M0 0");
+        for _ in 0..next(40) {
+            d.push(' ');
+            d.push_str(if next(2) == 0 { TOKENS[next(24)] } else { NUMBERS[next(10)] });
+        }
+        let flatten = if next(2) == 0 { TOL } else { Flatten::Segments(1 + next(4096)) };
+        let t0 = std::time::Instant::now();
+        match Outline::from_svg(&d, flatten) {
+            Ok(o) => assert!(o.rings.iter().flatten().all(|p| p[0].is_finite() && p[1].is_finite()), "{d}"),
+            Err(e) => assert!(!e.to_string().is_empty()),
+        }
+        assert!(t0.elapsed().as_secs_f64() < 1.0, "{d}: {:?}", t0.elapsed());
+    }
+}

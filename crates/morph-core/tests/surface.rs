@@ -526,7 +526,10 @@ mod fuzz {
     }
 
     proptest! {
-        #![proptest_config(ProptestConfig { cases: 400, ..ProptestConfig::default() })]
+        #![proptest_config(ProptestConfig {
+            cases: 400 * std::env::var("MORPH_FUZZ_SCALE").ok().and_then(|v| v.parse::<u32>().ok()).unwrap_or(1).max(1),
+            ..ProptestConfig::default()
+        })]
 
         /// Mutated files give a surface or a named error, never a panic.
         #[test]

@@ -320,7 +320,7 @@ fn random_hostile_arguments_never_trap() {
     let mut r = Rng(0x2545_f491_4f6c_dd1d);
     let mut codes = std::collections::BTreeMap::new();
     for _ in 0..400 {
-        let mut pick = |good: &JsValue, r: &mut Rng| if r.below(2) == 0 { hostile(r) } else { good.clone() };
+        let pick = |good: &JsValue, r: &mut Rng| if r.below(2) == 0 { hostile(r) } else { good.clone() };
         let n = [2.0, -1.0, f64::NAN, 1.5, 70.0][r.below(5) as usize];
         let idx = [0.0, -1.0, 1.0, f64::NAN, 1e10][r.below(5) as usize];
         let opts = js(r#"{"steps":2}"#);
