@@ -352,3 +352,24 @@ test('errors: a bad problem file and a bad surface file are named; cancel stops 
   await expect(page.locator('#status')).toHaveAttribute('data-state', 'ready');
   expectNoProblems(problems);
 });
+
+test('hostile surface files: parsed in the worker, named errors, the page never freezes', async ({ page }) => {
+  test.setTimeout(60_000);
+  await page.goto('/view3d.html?demo=vase&steps=8');
+  await solved3(page);
+  const corpus = new URL('../crates/morph-core/tests/corpus/', import.meta.url);
+  const file = (name: string) => ({ name, mimeType: 'application/octet-stream', buffer: readFileSync(new URL(name, corpus)) });
+  // 20 M vertices declared without data, in 8 primitives (it exhausted the page's memory).
+  await page.setInputFiles('#open-file', [file('gltf-bomb-8prims.gltf'), file('gltf-bomb-1prims.gltf')]);
+  await expect(page.locator('#status')).toHaveAttribute('data-state', 'error');
+  await expect(page.locator('#status')).toContainText('gltf-bomb-1prims.gltf');
+  expect((await page.evaluate(() => window.__view3d.error))?.code).toBe('unsupported-surface');
+  // 13 elements of 50 M empty items (2 s at 1 KB before): read at once; the main thread
+  // answers throughout (the parser runs in the worker).
+  const t0 = Date.now();
+  await page.setInputFiles('#open-file', [file('ply-empty-elements-hang.ply'), file('ply-empty-elements-hang.ply')]);
+  const lag = await page.evaluate(() => new Promise<number>((ok) => { const t = performance.now(); setTimeout(() => ok(performance.now() - t), 0); }));
+  expect(lag).toBeLessThan(500);
+  await expect(page.locator('#status')).not.toHaveAttribute('data-state', 'loading');
+  expect(Date.now() - t0).toBeLessThan(10_000);
+});
