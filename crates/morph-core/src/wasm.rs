@@ -4,7 +4,7 @@
 //! Errors are thrown as JS `Error`s carrying `code` (see [`MorphError::code`]) and, where
 //! known, `quad`, `node` and `key`.
 //!
-//! Every argument is checked here before it is copied or used (see [`args`]): JS types
+//! Every argument is checked here before it is copied or used (the private `args` module): JS types
 //! (a typed array of the right kind, a string, a function, an integral number), lengths
 //! against the problem limits before the copy into wasm memory, sums of counts without
 //! overflow, indices ≥ 0 and in range. A bad argument throws `bad-argument` (with the
