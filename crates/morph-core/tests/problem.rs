@@ -924,6 +924,8 @@ fn schema_limits_match_the_constants() {
     assert!((max_coord / problem::MAX_COORD - 1.0).abs() < 1e-15);
     assert_eq!(p["material"]["properties"]["poisson"]["exclusiveMaximum"].as_f64(), Some(0.5));
     assert_eq!(p["material"]["properties"]["poisson"]["exclusiveMinimum"].as_f64(), Some(-1.0));
+    assert_eq!(p["material"]["properties"]["young"]["minimum"].as_f64(), Some(morph_core::material::MIN_YOUNG));
+    assert_eq!(p["material"]["properties"]["young"]["maximum"].as_f64(), Some(morph_core::material::MAX_YOUNG));
 }
 
 #[test]
