@@ -344,7 +344,7 @@ proptest! {
                 Ok(sol) if sol.report.converged => {
                     prop_assert!(sol.energy.is_finite() && sol.step_energy.iter().all(|e| e.is_finite()));
                     prop_assert!(sol.report.levels.iter().all(|l| l.energy.is_finite() && l.gradient_norm.is_finite()));
-                    let m = morph_core::metrics::compute(&p.mesh, &p.material, &sol.path);
+                    let m = morph_core::metrics::compute(&p, sol.report.energy, &sol.path);
                     prop_assert_eq!(m.inverted_count, 0);
                     prop_assert!(m.area_change.iter().all(|v| v.is_finite()));
                 }
