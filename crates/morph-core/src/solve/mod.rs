@@ -99,6 +99,7 @@ pub mod gradient;
 pub mod lbfgs;
 pub mod newton;
 pub mod objective;
+pub mod ordering;
 
 /// What an optimiser reports after each iteration (for progress and cancellation).
 #[derive(Clone, Copy, Debug)]

@@ -1,7 +1,7 @@
 //! Exact-Hessian Newton with Levenberg-style damping and a backtracking line search.
 //!
 //! Each iteration assembles the block-tridiagonal sparse Hessian (lower triangle, pattern
-//! fixed per level) and factors H + μI by sparse Cholesky (faer, AMD ordering, symbolic
+//! fixed per level) and factors H + μI by sparse Cholesky (faer, space-time or AMD ordering, symbolic
 //! analysis done once per level). μ starts at 0 and grows ×10 while the factorisation finds
 //! H + μI not positive definite (the path energy is not convex far from the optimum);
 //! it shrinks ×10 after each accepted step. Convergence: the Newton decrement
@@ -9,20 +9,18 @@
 //! λ² ≤ 0.1·√rtol·U (quadratic convergence then puts the next decrement below the test).
 
 use super::objective::{backtrack, dot, norm, Objective};
+use super::ordering;
 use super::{IterInfo, LevelOutcome, StopReason};
 use crate::energy::HessianPattern;
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
-use faer::sparse::linalg::cholesky::{
-    factorize_symbolic_cholesky, CholeskySymbolicParams, SymbolicCholesky, SymmetricOrdering,
-};
-use faer::sparse::linalg::SupernodalThreshold;
+use faer::sparse::linalg::cholesky::SymbolicCholesky;
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
 use faer::{Conj, MatMut, Par, Side};
 
-/// Sparse Cholesky of matrices with one fixed lower-triangle pattern: AMD ordering and
-/// supernodal symbolic analysis once, then numeric factorisations into reused buffers
-/// (faer). Supernodal is forced: on these block-tridiagonal Hessians it measured 1.3–3×
-/// faster than the simplicial kernel faer's heuristic picks for small meshes.
+/// Sparse Cholesky of matrices with one fixed lower-triangle pattern: the fill-reducing
+/// ordering and supernodal symbolic analysis once ([`ordering::analyse`]: AMD or a
+/// space-time ordering, whichever needs fewer flops), then numeric factorisations into
+/// reused buffers (faer).
 struct Factor<'p> {
     pattern: SymbolicSparseColMatRef<'p, u32>,
     symbolic: SymbolicCholesky<u32>,
@@ -31,14 +29,10 @@ struct Factor<'p> {
 }
 
 impl<'p> Factor<'p> {
-    fn new(pattern: &'p HessianPattern) -> Option<Self> {
+    fn new(pattern: &'p HessianPattern, per_frame: usize) -> Option<Self> {
         let n = pattern.n;
         let sym = SymbolicSparseColMatRef::new_checked(n, n, &pattern.col_ptr, None, &pattern.row_idx);
-        let params = CholeskySymbolicParams {
-            supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SUPERNODAL,
-            ..Default::default()
-        };
-        let symbolic = factorize_symbolic_cholesky(sym, Side::Lower, SymmetricOrdering::Amd, params).ok()?;
+        let symbolic = ordering::analyse(sym, per_frame)?.symbolic;
         let req = StackReq::or(
             symbolic.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default()),
             symbolic.solve_in_place_scratch::<f64>(1, Par::Seq),
@@ -109,7 +103,7 @@ pub fn minimize(
         return Some(LevelOutcome { iterations: 0, energy: e, gradient_norm: 0.0, stop: StopReason::NoUnknowns });
     }
     let nnz = pattern.row_idx.len();
-    let mut factor = Factor::new(pattern)?;
+    let mut factor = Factor::new(pattern, obj.fm.per_frame)?;
     let mut g = vec![0.0; n];
     let mut values = vec![0.0; nnz];
     let mut shifted = vec![0.0; nnz];
