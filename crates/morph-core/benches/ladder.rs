@@ -3,7 +3,8 @@
 //! fewer steps (they need minutes at 65 frames); a scaling sweep over refined bars (14, 56,
 //! 224 quads) and frame counts (17…257) with a fitted exponent of time against quads × frames.
 //! (The 896-quad bar is left out: the direct factorisation's fill makes it take minutes.)
-//! The 3D shell demos (`web/demos/3d/vase.json`, `heads.json`) are solved the same way.
+//! The 3D shell demos (`web/demos/3d/vase.json`, `heads.json`) are solved the same way, and
+//! the larger and twisting meshes of `../shared/cases/scale/` when that folder is there.
 //! `cargo bench -- --quick` runs one repetition of everything.
 
 use morph_core::path::{solve, Solution, SolveOptions};
@@ -76,6 +77,30 @@ fn main() {
             p.mesh.quads.len(),
             s.path.n_frames,
             levels.join(" "),
+            s.energy
+        );
+    }
+    println!("\n## Larger and twisting meshes (`../shared/cases/scale/`), Newton ladder to 64 steps\n");
+    println!("| problem | quads | unknowns | total ms | last level: iterations/factorisations/ms | U |");
+    println!("|---|---|---|---|---|---|");
+    for name in ["swirl16", "swirl64", "bar224", "swirl256"] {
+        let path =
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("../../../shared/cases/scale/{name}.json"));
+        let Ok(text) = std::fs::read_to_string(&path) else {
+            println!("| {name} | (missing {}) |", path.display());
+            continue;
+        };
+        let p = Problem::from_json(&text).unwrap();
+        let opts = SolveOptions { steps: Some(64), ..Default::default() };
+        let (ms, s) = time(&p, &opts, if p.mesh.quads.len() > 100 { 1 } else { reps.min(3) });
+        let l = s.report.levels.last().unwrap();
+        let unknowns = p.mesh.node_dofs() * p.mesh.n_nodes * (s.path.n_frames - 2);
+        println!(
+            "| {name} | {} | {unknowns} | {ms:.0} | {}/{}/{:.0} | {:.10e} |",
+            p.mesh.quads.len(),
+            l.iterations,
+            l.factorizations,
+            l.time_ms,
             s.energy
         );
     }

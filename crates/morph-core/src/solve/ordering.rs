@@ -19,6 +19,9 @@ use faer::sparse::SymbolicSparseColMatRef;
 use faer::Side;
 use std::collections::HashMap;
 
+/// Below this many factorisation flops per stored entry of the Hessian, AMD is analysed too.
+const AMD_FLOPS_PER_ENTRY: f64 = 600.0;
+
 /// Boxes with at most this many unknowns are not dissected further.
 const LEAF_UNKNOWNS: usize = 16;
 
@@ -343,9 +346,10 @@ pub struct Analysis {
 }
 
 /// Analyse the lower-triangle `pattern` (unknown `s·per_frame + r` is coordinate r of slot
-/// s) under the space-time orderings and keep the one with the fewest flops; AMD if the
-/// pattern is not of that form. (On the reference, scale and 3D cases at 64 steps AMD
-/// needed 1.1–4.1× the flops of the better space-time ordering; see the README.)
+/// s) under the space-time orderings, and AMD where factorisations are cheap or the pattern
+/// is not of that form, and keep the one with the fewest flops. (On the reference, scale
+/// and 3D cases at 64 steps AMD needed 1.1–4.1× the flops of the better space-time
+/// ordering; see the README's Benchmarks.)
 /// Supernodal is forced: on these Hessians it measured 1.3–3× faster than the simplicial
 /// kernel faer's heuristic picks for small meshes.
 pub fn analyse(pattern: SymbolicSparseColMatRef<'_, u32>, per_frame: usize) -> Option<Analysis> {
@@ -374,13 +378,18 @@ pub fn analyse(pattern: SymbolicSparseColMatRef<'_, u32>, per_frame: usize) -> O
             }
         }
     }
-    let best = match best {
-        Some(b) => b,
-        None => {
-            let amd = factorize_symbolic_cholesky(pattern, Side::Lower, SymmetricOrdering::Amd, params).ok()?;
-            candidates.push(("amd", cholesky_flops(&amd)));
-            (0.0, "amd", amd)
+    // Where a factorisation is cheap next to the pattern's size (few frames, a small mesh)
+    // AMD's analysis costs about one factorisation and AMD often wins (measured on the
+    // reference cases below 16 steps, by up to 1.7×): analyse it too.
+    let cheap = best.as_ref().is_none_or(|b| b.0 < AMD_FLOPS_PER_ENTRY * pattern.compute_nnz() as f64);
+    if cheap {
+        let amd = factorize_symbolic_cholesky(pattern, Side::Lower, SymmetricOrdering::Amd, params).ok()?;
+        let flops = cholesky_flops(&amd);
+        candidates.push(("amd", flops));
+        if best.as_ref().is_none_or(|b| flops < b.0) {
+            best = Some((flops, "amd", amd));
         }
-    };
+    }
+    let best = best?;
     Some(Analysis { symbolic: best.2, chosen: best.1, candidates })
 }

@@ -1,0 +1,49 @@
+//! The space-time orderings of the Hessian: recognised on every reference case, never
+//! costlier than AMD there, and a valid permutation (faer checks it on analysis).
+#![cfg(not(target_arch = "wasm32"))]
+
+use faer::sparse::linalg::cholesky::{
+    factorize_symbolic_cholesky, CholeskySymbolicParams, SymbolicCholeskyRaw, SymmetricOrdering,
+};
+use faer::sparse::linalg::SupernodalThreshold;
+use faer::sparse::SymbolicSparseColMatRef;
+use faer::Side;
+use morph_core::energy::{FreeMap, HessianPattern};
+use morph_core::path::{fixed_coordinates, frame_count};
+use morph_core::solve::ordering::{analyse, cholesky_flops};
+
+mod common;
+
+/// (flops AMD, flops chosen, chosen name, candidate count) at `steps` per segment.
+fn compare(name: &str, steps: usize) -> (f64, f64, &'static str, usize) {
+    let p = common::load_case(name);
+    let frames = frame_count(p.keys.len(), steps);
+    let is_key: Vec<bool> = (0..frames).map(|f| f % steps == 0).collect();
+    let fm = FreeMap::new(p.mesh.n_nodes, p.mesh.node_dofs(), frames, &is_key, &fixed_coordinates(&p.mesh, &p.pins));
+    let pat = HessianPattern::new(&p.mesh, frames, &fm);
+    let sym = SymbolicSparseColMatRef::new_checked(pat.n, pat.n, &pat.col_ptr, None, &pat.row_idx);
+    let params = CholeskySymbolicParams {
+        supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SUPERNODAL,
+        ..Default::default()
+    };
+    let amd = factorize_symbolic_cholesky(sym, Side::Lower, SymmetricOrdering::Amd, params).unwrap();
+    let a = analyse(sym, fm.per_frame).unwrap();
+    assert!(matches!(a.symbolic.raw(), SymbolicCholeskyRaw::Supernodal(_)));
+    assert_eq!(a.symbolic.perm().unwrap().len(), pat.n);
+    (cholesky_flops(&amd), cholesky_flops(&a.symbolic), a.chosen, a.candidates.len())
+}
+
+#[test]
+fn space_time_orderings_beat_amd_on_the_reference_cases() {
+    for (name, steps) in [("bar-arch", 64), ("gymnast-ab", 64), ("gymnast-abc", 16), ("bar-rot90", 8)] {
+        let (amd, chosen, which, n) = compare(name, steps);
+        eprintln!("{name} at {steps} steps: AMD {amd:.3e}, {which} {chosen:.3e}");
+        assert!(n >= 2, "{name}: the space-time structure was not recognised");
+        assert!(chosen <= amd, "{name}: {which} needs {chosen:.3e} flops, AMD {amd:.3e}");
+    }
+    // The 35-quad gymnast is wide enough for cuts in space to pay (measured 1.37× fewer
+    // flops than AMD at 64 steps).
+    let (amd, chosen, which, _) = compare("gymnast-ab", 64);
+    assert_eq!(which, "dissection");
+    assert!(chosen < 0.8 * amd);
+}
