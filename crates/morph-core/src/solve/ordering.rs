@@ -362,9 +362,16 @@ pub fn analyse(pattern: SymbolicSparseColMatRef<'_, u32>, per_frame: usize) -> O
     let mut candidates = Vec::new();
     if let Some(st) = SpaceTime::from_pattern(n, per_frame, pattern.col_ptr(), pattern.row_idx()) {
         for (name, fwd) in [("time-major", st.time_major()), ("dissection", st.nested_dissection(1.0))] {
-            let mut inv = vec![0u32; n];
+            // An order that is not a permutation (a bug) is skipped, not a panic in faer.
+            let mut inv = vec![u32::MAX; n];
             for (k, &i) in fwd.iter().enumerate() {
-                inv[i as usize] = k as u32;
+                if let Some(slot) = inv.get_mut(i as usize).filter(|v| **v == u32::MAX) {
+                    *slot = k as u32;
+                }
+            }
+            if fwd.len() != n || inv.contains(&u32::MAX) {
+                debug_assert!(false, "{name} is not a permutation");
+                continue;
             }
             let perm = PermRef::new_checked(&fwd, &inv, n);
             let Ok(sym) = factorize_symbolic_cholesky(pattern, Side::Lower, SymmetricOrdering::Custom(perm), params)
