@@ -101,6 +101,21 @@ fn the_step_energy_option_and_the_swirl_metrics() {
 }
 
 #[wasm_bindgen_test]
+fn a_rigid_translation_converges_with_every_frame() {
+    use morph_core::wasm::solve_problem_text;
+    let text = r#"{"format": "actual-morph/problem", "version": 1, "quads": [[0, 1, 3, 2]],
+        "keys": [[[0, 0], [1, 0], [0, 1], [1, 1]], [[3, 1], [4, 1], [3, 2], [4, 2]]], "steps": 8}"#;
+    for energy in ["paper", "symmetric"] {
+        let options = format!(r#"{{"energy":"{energy}"}}"#);
+        let r = solve_problem_text(&js(text), &js(&options), None, None).unwrap();
+        let report: serde_json::Value = serde_json::from_str(&r.report()).unwrap();
+        assert_eq!(report["converged"], true, "{energy}: {report}");
+        assert_eq!(r.n_frames(), 9, "{energy}");
+        assert!(r.energy() < 1e-24, "{energy}: U = {}", r.energy());
+    }
+}
+
+#[wasm_bindgen_test]
 fn warm_start_from_a_previous_result() {
     let (q, k, n) = arrays(BAR);
     let cold = solve(&q, &k, n, &js(r#"{"steps":16}"#), None).unwrap();
