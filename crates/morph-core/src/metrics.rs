@@ -78,11 +78,10 @@ pub fn blended_key_areas(areas: &[f64], n_quads: usize, n_keys: usize) -> Vec<f6
     out
 }
 
-/// The smallest element area ÷ that element's key-0 area over all frames of `path`, and
-/// the (frame, element) where it occurs (a collapsed element's area is ≤ 0).
-pub fn smallest_area_ratio(mesh: &Mesh, path: &Path) -> (f64, usize, usize) {
-    let nq = mesh.quads.len();
-    let areas = element_areas(mesh, path);
+/// The smallest element area ÷ that element's key-0 area over all frames (`areas` from
+/// [`element_areas`], `nq` per frame), and the (frame, element) where it occurs (a
+/// collapsed element's area is ≤ 0).
+pub fn smallest_area_ratio(areas: &[f64], nq: usize) -> (f64, usize, usize) {
     let mut least = (f64::INFINITY, 0, 0);
     for (i, &a) in areas.iter().enumerate() {
         let r = a / areas[i % nq];
@@ -93,21 +92,21 @@ pub fn smallest_area_ratio(mesh: &Mesh, path: &Path) -> (f64, usize, usize) {
     least
 }
 
-/// The report's note when an element of a path through `n_keys` keys falls below
-/// [`COLLAPSE_RATIO`] of the area it would have if it changed evenly between its keys
-/// (not of key A's: a key that is itself small is not a collapse); frames and quads are
-/// numbered from 0, as the app's scrubber shows frames.
-pub fn collapse_note(mesh: &Mesh, path: &Path, n_keys: usize) -> Option<String> {
-    let nq = mesh.quads.len();
-    let areas = element_areas(mesh, path);
-    let blend = blended_key_areas(&areas, nq, n_keys);
+/// The report's note when an element of a path through `n_keys` keys (`areas` from
+/// [`element_areas`], `nq` per frame) falls below [`COLLAPSE_RATIO`] of the area it would
+/// have if it changed evenly between its keys (not of key A's: a key that is itself small
+/// is not a collapse); frames and quads are numbered from 0, as the app's scrubber shows
+/// frames.
+pub fn collapse_note(areas: &[f64], nq: usize, n_keys: usize) -> Option<String> {
+    let n_frames = areas.len() / nq.max(1);
+    let blend = blended_key_areas(areas, nq, n_keys);
     let (i, ratio) = areas.iter().zip(&blend).map(|(a, b)| a / b).enumerate().min_by(|x, y| x.1.total_cmp(&y.1))?;
     (ratio < COLLAPSE_RATIO).then(|| {
         format!(
             "near collapse: in frame {} (of 0–{}) quad {} (0-based) keeps only {:.1} % of the area it has between \
              its keys",
             i / nq,
-            path.n_frames - 1,
+            n_frames - 1,
             i % nq,
             100.0 * ratio.max(0.0)
         )
@@ -231,7 +230,7 @@ pub fn compute(problem: &Problem, step: StepEnergy, path: &Path) -> Metrics {
             inverted.push(u8::from(det.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater)));
         }
     }
-    let smallest_area_ratio = smallest_area_ratio(mesh, path);
+    let smallest_area_ratio = smallest_area_ratio(&areas, nq);
     let energy_density = element_energy_density(mesh, f, &path.coords, path.n_frames);
     let step_energy = step_energies_or_inf(mesh, f, &path.coords, path.n_frames);
     let worst_area_change = area_change.iter().fold(0.0f64, |m, v| m.max(v.abs()));

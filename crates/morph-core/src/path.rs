@@ -300,7 +300,7 @@ fn rest_equal_segments(path: &mut Path, keys: &[Vec<f64>], steps: usize) {
 /// The solve runs on the problem in units of its own size and stiffness ([`Units`]):
 /// coordinates and E are divided by the powers of two nearest key 0's bounding-box
 /// diagonal and E, which is exact in floating point, so a bar drawn at 1e-100 or with
-/// E = 1e300 takes the same iterations as at size 1; everything reported is in the
+/// E = 1e100 takes the same iterations as at size 1; everything reported is in the
 /// problem's units.
 pub fn solve(
     problem: &Problem,
@@ -608,8 +608,9 @@ fn solve_in_units(
     if step == StepEnergy::Paper {
         notes.extend(crate::metrics::paper_notes(&smoothness, &detour));
     }
-    let smallest_area_ratio = crate::metrics::smallest_area_ratio(mesh, &path);
-    notes.extend(crate::metrics::collapse_note(mesh, &path, problem.keys.len()));
+    let areas = crate::metrics::element_areas(mesh, &path);
+    let smallest_area_ratio = crate::metrics::smallest_area_ratio(&areas, mesh.quads.len());
+    notes.extend(crate::metrics::collapse_note(&areas, mesh.quads.len(), problem.keys.len()));
     let report = SolveReport {
         method: opts.method,
         init,
@@ -832,8 +833,9 @@ pub fn baseline(problem: &Problem, which: Init, steps: Option<usize>) -> Result<
     let energy = step_energy.iter().sum();
     let smoothness = crate::metrics::smoothness(&problem.mesh, &path, problem.keys.len());
     let detour = crate::metrics::detour(&problem.mesh, &path, problem.keys.len());
-    let smallest = crate::metrics::smallest_area_ratio(&problem.mesh, &path);
-    notes.extend(crate::metrics::collapse_note(&problem.mesh, &path, problem.keys.len()));
+    let (areas, nq) = (crate::metrics::element_areas(&problem.mesh, &path), problem.mesh.quads.len());
+    let smallest = crate::metrics::smallest_area_ratio(&areas, nq);
+    notes.extend(crate::metrics::collapse_note(&areas, nq, problem.keys.len()));
     let report = SolveReport {
         method: Method::Newton,
         init: which,
