@@ -20,14 +20,23 @@ interface Violation {
 async function axe(page: Page): Promise<string[]> {
   if (!(await page.evaluate(() => 'axe' in window))) await page.addScriptTag({ path: AXE });
   const v = await page.evaluate(async () => {
-    const r = await (window as unknown as { axe: { run: (ctx: Document, o: object) => Promise<{ violations: Violation[] }> } }).axe.run(document, {
-      resultTypes: ['violations'],
-    });
+    const r = await (window as unknown as { axe: { run: (ctx: Document, o: object) => Promise<{ violations: Violation[] }> } }).axe.run(
+      document,
+      {
+        resultTypes: ['violations'],
+      },
+    );
     return r.violations;
   });
   return v
     .filter((x) => x.impact === 'serious' || x.impact === 'critical')
-    .map((x) => `${x.impact} ${x.id}: ${x.help} — ${x.nodes.slice(0, 4).map((n) => n.target.join(' ')).join(', ')}`);
+    .map(
+      (x) =>
+        `${x.impact} ${x.id}: ${x.help} — ${x.nodes
+          .slice(0, 4)
+          .map((n) => n.target.join(' '))
+          .join(', ')}`,
+    );
 }
 
 test('axe: the app in every mode, its dialogs and drawer, at desktop and phone sizes', async ({ page }) => {
@@ -79,7 +88,11 @@ async function focused(page: Page): Promise<{ name: string; visible: boolean; ri
     const s = getComputedStyle(e);
     const ring = (s.outlineStyle !== 'none' && parseFloat(s.outlineWidth) >= 2) || s.boxShadow !== 'none';
     const name = e.id || e.getAttribute('aria-label') || e.textContent?.trim().slice(0, 24) || e.tagName;
-    return { name, visible: r.width > 0 && r.height > 0 && r.bottom > 0 && r.right > 0 && r.top < innerHeight && r.left < innerWidth, ring };
+    return {
+      name,
+      visible: r.width > 0 && r.height > 0 && r.bottom > 0 && r.right > 0 && r.top < innerHeight && r.left < innerWidth,
+      ring,
+    };
   });
 }
 
@@ -96,7 +109,24 @@ test('keyboard: Tab reaches every header, playback and panel control, each with 
     seen.add(f.name);
     if (!f.ring) unringed.push(f.name);
   }
-  for (const id of ['open', 'save', 'open-help', 'open-about', 'play', 'scrub', 'speed', 'loop', 'colour', 'young', 'poisson', 'method', 'init', 'steps', 'solve']) expect([...seen]).toContain(id);
+  for (const id of [
+    'open',
+    'save',
+    'open-help',
+    'open-about',
+    'play',
+    'scrub',
+    'speed',
+    'loop',
+    'colour',
+    'young',
+    'poisson',
+    'method',
+    'init',
+    'steps',
+    'solve',
+  ])
+    expect([...seen]).toContain(id);
   expect(unringed).toEqual([]);
   // Space on a focused button presses it (it does not toggle playback).
   await page.focus('#open-help');

@@ -226,7 +226,10 @@ test('two SVG outlines imported per key: the last frame’s drawn silhouette mat
   expect(c64[0]).toBeLessThan(60);
   expect(Math.abs(c32[0] - c32[2])).toBeLessThan(40);
   expect(c32[0]).toBeGreaterThan(90);
-  writeFileSync(`${ARTIFACTS}/detail-overlap.json`, JSON.stringify({ lastFrameVsB: atB, lastFrameVsA: againstA, firstFrameVsA: atA }, null, 2));
+  writeFileSync(
+    `${ARTIFACTS}/detail-overlap.json`,
+    JSON.stringify({ lastFrameVsB: atB, lastFrameVsA: againstA, firstFrameVsA: atA }, null, 2),
+  );
   expect(atB.target).toBeGreaterThan(20_000);
   expect(atB.iou).toBeGreaterThanOrEqual(0.95);
   expect(atB.ofTarget).toBeGreaterThanOrEqual(0.95);
@@ -278,7 +281,12 @@ test('bad SVG files get named, specific errors; the coarse drawing stays', async
   expect(await page.evaluate(() => window.__detail.error?.code)).toBe('malformed-svg-path');
   await importOutline(page, 0, 'notxml.svg', '<svg xmlns="http://www.w3.org/2000/svg"><path d="M0 0"</svg>');
   await expect(page.locator('#detail-status')).toContainText('not a well-formed SVG');
-  await importOutline(page, 0, 'empty.svg', '<svg xmlns="http://www.w3.org/2000/svg"><line x1="0" y1="0" x2="3" y2="3"/><text>hi</text></svg>');
+  await importOutline(
+    page,
+    0,
+    'empty.svg',
+    '<svg xmlns="http://www.w3.org/2000/svg"><line x1="0" y1="0" x2="3" y2="3"/><text>hi</text></svg>',
+  );
   await expect(page.locator('#detail-status')).toContainText('no closed shape');
   expect(await page.evaluate(() => window.__detail.error?.code)).toBe('empty-outline');
   // An outline far from the mesh: the core's outline-not-covered, named by key.
@@ -301,7 +309,11 @@ test('bad SVG files get named, specific errors; the coarse drawing stays', async
   await page.click('#detail-draw-0');
   await expect(page.locator('.detail-draw')).toBeVisible();
   await page.waitForFunction(() => window.__morph.frame === 0);
-  const ring = await page.evaluate(() => Array.from({ length: 73 }, (_, i) => window.__morph.pageXY(2.03 * Math.cos((i * Math.PI) / 36), 2.85 + 2.03 * Math.sin((i * Math.PI) / 36))));
+  const ring = await page.evaluate(() =>
+    Array.from({ length: 73 }, (_, i) =>
+      window.__morph.pageXY(2.03 * Math.cos((i * Math.PI) / 36), 2.85 + 2.03 * Math.sin((i * Math.PI) / 36)),
+    ),
+  );
   await page.mouse.move(ring[0]![0], ring[0]![1]);
   await page.mouse.down();
   for (const [x, y] of ring.slice(1)) await page.mouse.move(x, y);
@@ -338,7 +350,12 @@ test('image morph: both key images warped through the correspondence and cross-d
       g.height = c.height;
       const ctx = g.getContext('2d')!;
       ctx.drawImage(c, 0, 0);
-      const d = ctx.getImageData(Math.round(((px - b.left) * c.width) / b.width), Math.round(((py - b.top) * c.height) / b.height), 1, 1).data;
+      const d = ctx.getImageData(
+        Math.round(((px - b.left) * c.width) / b.width),
+        Math.round(((py - b.top) * c.height) / b.height),
+        1,
+        1,
+      ).data;
       return [d[0]!, d[1]!, d[2]!];
     });
   await seek(page, 0);
@@ -365,9 +382,21 @@ test('image morph: both key images warped through the correspondence and cross-d
   await page.click('#detail-clear');
   await expect(page.locator('body')).toHaveAttribute('data-detail', 'off');
   const coarse = await scrubRate(page, 2000);
-  const m = { ...image, outlineFill, coarse, grid: await page.evaluate(() => window.__detail.grid), buildMs: await page.evaluate(() => window.__detail.buildMs) };
+  const m = {
+    ...image,
+    outlineFill,
+    coarse,
+    grid: await page.evaluate(() => window.__detail.grid),
+    buildMs: await page.evaluate(() => window.__detail.buildMs),
+  };
   const load = readFileSync('/proc/loadavg', 'utf8').split(' ').slice(0, 3).map(Number);
-  const record = { demo: 'figure-detail', what: 'image morph on, scrubbing one frame per requestAnimationFrame (headless Chromium, SwiftShader WebGL)', ...m, loadAverage: load, at: new Date().toISOString() };
+  const record = {
+    demo: 'figure-detail',
+    what: 'image morph on, scrubbing one frame per requestAnimationFrame (headless Chromium, SwiftShader WebGL)',
+    ...m,
+    loadAverage: load,
+    at: new Date().toISOString(),
+  };
   writeFileSync(`${ARTIFACTS}/timings-detail.json`, JSON.stringify(record, null, 2));
   console.log(
     `image-morph scrub: ${m.fps.toFixed(1)} fps (frame ${m.frameMsMedian.toFixed(1)} ms median, detail update ${m.updateMsMedian.toFixed(2)} ms median) over ${m.scrubFrames} frames; ` +

@@ -134,14 +134,24 @@ test('point pairs on a blank project: four points, placed again on the target, o
   // Source: a square, clicked clockwise on screen (the editor must reorder it CCW).
   const cx = src.x + src.width / 2;
   const cy = src.y + src.height / 2;
-  const sq: [number, number][] = [[-60, -60], [60, -60], [60, 60], [-60, 60]];
+  const sq: [number, number][] = [
+    [-60, -60],
+    [60, -60],
+    [60, 60],
+    [-60, 60],
+  ];
   for (const [dx, dy] of sq) await page.mouse.click(cx + dx, cy + dy);
   await expect(page.locator('.pane[data-side=source] [data-node]')).toHaveCount(4);
   await expect(page.locator('.pane[data-side=target] .pane-status')).toHaveText('place 1');
   // Target: the same numbers, placed on a sheared, shifted square.
   const tx = tgt.x + tgt.width / 2;
   const ty = tgt.y + tgt.height / 2;
-  const tq: [number, number][] = [[-40, -70], [90, -50], [70, 60], [-60, 50]];
+  const tq: [number, number][] = [
+    [-40, -70],
+    [90, -50],
+    [70, 60],
+    [-60, 50],
+  ];
   for (const [dx, dy] of tq) await page.mouse.click(tx + dx, ty + dy);
   await expect(page.locator('.pane[data-side=target] [data-node]')).toHaveCount(4);
   await expect(page.locator('.pane[data-side=target] .pane-status')).toHaveText('');
@@ -153,7 +163,7 @@ test('point pairs on a blank project: four points, placed again on the target, o
   expect(r.n).toBe(4);
   expect(r.e).toBeNull();
   // Counter-clockwise in world coordinates (y up): screen order 1,2,3,4 was clockwise.
-  expect(r.q).toEqual([[3, 2, 1, 0]].map((q) => q).flat().length === 4 ? r.q : []);
+  expect(r.q).toEqual([[3, 2, 1, 0]].flatMap((q) => q).length === 4 ? r.q : []);
   const area = await page.evaluate(() => {
     const p = window.__morph.problem!;
     const pts = p.quads[0]!.map((n) => p.keys[0]![n]!);

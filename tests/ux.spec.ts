@@ -66,7 +66,24 @@ test('a refused problem file leaves the project and the autosave untouched and s
   expect(a0).not.toBeNull();
   const banner = page.locator('#banner');
   // The issue's two files; the messages are the `morph` CLI's (target/…/morph linear FILE).
-  const half = { format: 'actual-morph/problem', version: 1, quads: [[0, 1, 2, 3]], keys: [[[0, 0], [1, 0], [1, 1], [0, 1]], [[0, 0], [1, 0], [1, 1]]] };
+  const half = {
+    format: 'actual-morph/problem',
+    version: 1,
+    quads: [[0, 1, 2, 3]],
+    keys: [
+      [
+        [0, 0],
+        [1, 0],
+        [1, 1],
+        [0, 1],
+      ],
+      [
+        [0, 0],
+        [1, 0],
+        [1, 1],
+      ],
+    ],
+  };
   await page.setInputFiles('#open-file', file('half.json', half));
   await expect(banner).toContainText('Cannot open “half.json”: key 1 has 3 nodes, key 0 has 4');
   await expect(banner).toContainText('Your project is unchanged');
@@ -98,11 +115,19 @@ test('a refused problem file leaves the project and the autosave untouched and s
 test('outline files: a picture or a non-XML file gets a clean one-line message in the detail row', async ({ page }) => {
   await openApp(page);
   const status = page.locator('#detail-status');
-  await page.setInputFiles('#detail-outline-0', { name: 'photo.png', mimeType: 'image/png', buffer: Buffer.from([0x89, 0x50, 0x4e, 0x47, 0, 0]) });
+  await page.setInputFiles('#detail-outline-0', {
+    name: 'photo.png',
+    mimeType: 'image/png',
+    buffer: Buffer.from([0x89, 0x50, 0x4e, 0x47, 0, 0]),
+  });
   await expect(status).toContainText('photo.png is a picture, not an SVG outline');
   await page.setInputFiles('#detail-outline-0', { name: 'notes.svg', mimeType: 'image/svg+xml', buffer: Buffer.from('just some words') });
   await expect(status).toContainText('not an SVG file');
-  await page.setInputFiles('#detail-outline-0', { name: 'cut.svg', mimeType: 'image/svg+xml', buffer: Buffer.from('<svg xmlns="http://www.w3.org/2000/svg"><path d="M0 0"</svg>') });
+  await page.setInputFiles('#detail-outline-0', {
+    name: 'cut.svg',
+    mimeType: 'image/svg+xml',
+    buffer: Buffer.from('<svg xmlns="http://www.w3.org/2000/svg"><path d="M0 0"</svg>'),
+  });
   await expect(status).toContainText(/not a well-formed SVG \(XML\) file: error on line 1 at column \d+/);
   await expect(status).not.toContainText('This page contains');
   await expect(status).not.toContainText('Below is');
@@ -124,7 +149,12 @@ test('building a mesh: neutral next-step hints in the editor’s numbering, no r
   const src = (await page.locator('.pane[data-side=source] svg').boundingBox())!;
   const tgt = (await page.locator('.pane[data-side=target] svg').boundingBox())!;
   const at = (b: typeof src, dx: number, dy: number) => [b.x + b.width / 2 + dx, b.y + b.height / 2 + dy] as const;
-  const square: [number, number][] = [[-50, 40], [50, 40], [50, -40], [-50, -40]];
+  const square: [number, number][] = [
+    [-50, 40],
+    [50, 40],
+    [50, -40],
+    [-50, -40],
+  ];
   for (const [dx, dy] of square) await page.mouse.click(...at(src, dx, dy));
   await expect(hint).toHaveText('Point 1 is not placed in key B yet: click on that key’s pane to place it.');
   for (const [dx, dy] of square) await page.mouse.click(...at(tgt, dx + 10, dy));
@@ -167,7 +197,9 @@ async function outside(page: Page): Promise<string[]> {
   return page.evaluate(() => {
     const w = document.documentElement.clientWidth;
     const out: string[] = [];
-    for (const e of document.querySelectorAll<HTMLElement>('header button, header summary, footer button, footer select, footer input, .editor-tools button, .editor-tools input, .pane-head button, .pane-head select')) {
+    for (const e of document.querySelectorAll<HTMLElement>(
+      'header button, header summary, footer button, footer select, footer input, .editor-tools button, .editor-tools input, .pane-head button, .pane-head select',
+    )) {
       if (e.closest('.demos') || !e.offsetParent) continue;
       const r = e.getBoundingClientRect();
       if (r.left < -0.5 || r.right > w + 0.5) out.push(`${e.id || e.textContent} ${Math.round(r.left)}–${Math.round(r.right)}`);
@@ -292,15 +324,29 @@ test('first visit: a welcome with a one-click tour (demo → compare → edit); 
 
 const demoSvg = (name: string) => readFileSync(new URL(`../web/demos/${name}`, import.meta.url), 'utf8');
 
-test('reload shows the kept path at once and re-solves only when the inputs changed; user outlines and images come back', async ({ page }) => {
+test('reload shows the kept path at once and re-solves only when the inputs changed; user outlines and images come back', async ({
+  page,
+}) => {
   test.setTimeout(60_000);
   await openApp(page);
   await page.click('[data-demo=gymnast-ab]');
   await solved(page, 2, 30_000);
-  const before = await page.evaluate(() => ({ e: window.__morph.result!.energy, n: window.__morph.result!.nFrames, f: [...window.__morph.result!.frames.slice(0, 50)] }));
+  const before = await page.evaluate(() => ({
+    e: window.__morph.result!.energy,
+    n: window.__morph.result!.nFrames,
+    f: [...window.__morph.result!.frames.slice(0, 50)],
+  }));
   // The user's own outlines and an image per key.
-  await page.setInputFiles('#detail-outline-0', { name: 'mine-a.svg', mimeType: 'image/svg+xml', buffer: Buffer.from(demoSvg('figure-a.svg')) });
-  await page.setInputFiles('#detail-outline-1', { name: 'mine-b.svg', mimeType: 'image/svg+xml', buffer: Buffer.from(demoSvg('figure-b.svg')) });
+  await page.setInputFiles('#detail-outline-0', {
+    name: 'mine-a.svg',
+    mimeType: 'image/svg+xml',
+    buffer: Buffer.from(demoSvg('figure-a.svg')),
+  });
+  await page.setInputFiles('#detail-outline-1', {
+    name: 'mine-b.svg',
+    mimeType: 'image/svg+xml',
+    buffer: Buffer.from(demoSvg('figure-b.svg')),
+  });
   await expect(page.locator('body')).toHaveAttribute('data-detail', 'on');
   const png = await solidPng(page, '#2060c0');
   for (const k of [0, 1]) await page.setInputFiles(`#detail-image-${k}`, { name: `paint-${k}.png`, mimeType: 'image/png', buffer: png });
@@ -310,7 +356,11 @@ test('reload shows the kept path at once and re-solves only when the inputs chan
   await page.reload();
   await page.waitForFunction(() => window.__morph?.restoredPath === true && window.__morph.drawn > 0);
   const ms = Date.now() - t0;
-  const after = await page.evaluate(() => ({ e: window.__morph.result!.energy, n: window.__morph.result!.nFrames, f: [...window.__morph.result!.frames.slice(0, 50)] }));
+  const after = await page.evaluate(() => ({
+    e: window.__morph.result!.energy,
+    n: window.__morph.result!.nFrames,
+    f: [...window.__morph.result!.frames.slice(0, 50)],
+  }));
   expect(after).toEqual(before);
   await expect(page.locator('#status')).toContainText('restored');
   await expect(page.locator('.detail-key').nth(0)).toContainText('mine-a.svg');
@@ -336,14 +386,19 @@ test('reload shows the kept path at once and re-solves only when the inputs chan
   expect(await page.evaluate(() => window.__morph.result!.energy)).not.toBe(before.e);
 });
 
-test('smaller things: plot labels, report fits, drag clamp, point size, preview caption, source image note, compare detail, smooth SVG checker', async ({ page }) => {
+test('smaller things: plot labels, report fits, drag clamp, point size, preview caption, source image note, compare detail, smooth SVG checker', async ({
+  page,
+}) => {
   test.setTimeout(90_000);
   await openApp(page);
   await page.click('[data-tour=skip]');
   // The report table fits the panel: no cell is clipped.
   const clipped = await page.evaluate(() => {
     const wrap = document.querySelector<HTMLElement>('.report-wrap')!;
-    return { over: wrap.scrollWidth - wrap.clientWidth, cells: [...document.querySelectorAll<HTMLElement>('#report td, #report th')].filter((c) => c.scrollWidth > c.clientWidth + 1).length };
+    return {
+      over: wrap.scrollWidth - wrap.clientWidth,
+      cells: [...document.querySelectorAll<HTMLElement>('#report td, #report th')].filter((c) => c.scrollWidth > c.clientWidth + 1).length,
+    };
   });
   expect(clipped).toEqual({ over: 0, cells: 0 });
   await page.locator('#step-plot').scrollIntoViewIfNeeded();
@@ -359,7 +414,9 @@ test('smaller things: plot labels, report fits, drag clamp, point size, preview 
   const dl = page.waitForEvent('download');
   await page.click('#export-svg');
   const svg = readFileSync((await (await dl).path())!, 'utf8');
-  const polys = [...svg.matchAll(/<polygon points="([^"]+)"/g)].map((m) => m[1]!.split(' ').map((p) => p.split(',').map(Number) as [number, number]));
+  const polys = [...svg.matchAll(/<polygon points="([^"]+)"/g)].map((m) =>
+    m[1]!.split(' ').map((p) => p.split(',').map(Number) as [number, number]),
+  );
   const xs = polys.flat().map((p) => p[0]);
   const ys = polys.flat().map((p) => -p[1]);
   const [x0, x1, y0] = [Math.min(...xs), Math.max(...xs), Math.min(...ys)];
@@ -408,7 +465,11 @@ test('smaller things: plot labels, report fits, drag clamp, point size, preview 
   const sizes = await page.evaluate(() => {
     const svg = document.querySelector('.pane[data-side=source] svg')!;
     const r = Number(svg.querySelector('.node .dot')!.getAttribute('r'));
-    const q = svg.querySelector('.quad')!.getAttribute('points')!.split(' ').map((p) => p.split(',').map(Number));
+    const q = svg
+      .querySelector('.quad')!
+      .getAttribute('points')!
+      .split(' ')
+      .map((p) => p.split(',').map(Number));
     return { r, edge: Math.hypot(q[1]![0]! - q[0]![0]!, q[1]![1]! - q[0]![1]!) };
   });
   expect(2 * sizes.r).toBeLessThan(sizes.edge / 2);
@@ -433,7 +494,8 @@ test('smaller things: plot labels, report fits, drag clamp, point size, preview 
     ctx.drawImage(c, 0, 0);
     const d = ctx.getImageData(0, 0, g.width, g.height).data;
     let n = 0;
-    for (let i = 0; i < d.length; i += 4) if (Math.abs(d[i]! - 0xd9) < 12 && Math.abs(d[i + 1]! - 0xa4) < 12 && Math.abs(d[i + 2]! - 0x41) < 12) n++;
+    for (let i = 0; i < d.length; i += 4)
+      if (Math.abs(d[i]! - 0xd9) < 12 && Math.abs(d[i + 1]! - 0xa4) < 12 && Math.abs(d[i + 2]! - 0x41) < 12) n++;
     return n;
   });
   expect(fillPixels).toBeGreaterThan(2000);

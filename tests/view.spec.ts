@@ -4,8 +4,7 @@ import { ARTIFACTS, caseFile, expectNoProblems, openApp, pixelAt, recordTiming, 
 
 const bar = caseFile('bar-arch');
 // The bar is 8 nodes long × 3 wide; its centre line is the middle row (y = 0 in key 0).
-const centre = bar.keys[0]!
-  .map((p, i) => ({ i, x: p[0], y: p[1] }))
+const centre = bar.keys[0]!.map((p, i) => ({ i, x: p[0], y: p[1] }))
   .filter((p) => Math.abs(p.y) < 1e-12)
   .sort((a, b) => a.x - b.x)
   .map((p) => p.i);
@@ -191,7 +190,9 @@ test('compare: physics, linear blend and ARAP side by side, with energy and wors
   await page.click('[data-demo=bar-arch]');
   await solved(page, 3);
   await expect(page.locator('body')).toHaveAttribute('data-compare', 'ready');
-  await page.waitForFunction(() => Number(document.querySelector('#compare figcaption[data-kind=linear]')?.getAttribute('data-energy')) < 10);
+  await page.waitForFunction(
+    () => Number(document.querySelector('#compare figcaption[data-kind=linear]')?.getAttribute('data-energy')) < 10,
+  );
   await seek(page, 32);
   await page.screenshot({ path: `${ARTIFACTS}/compare-arch.png` });
 });

@@ -13,10 +13,14 @@ async function solved3(page: Page, n = 1, timeout = 60_000): Promise<void> {
 }
 
 async function frames(page: Page, k = 2): Promise<void> {
-  await page.evaluate((k) => new Promise<void>((r) => {
-    const step = (i: number) => (i <= 0 ? r() : requestAnimationFrame(() => step(i - 1)));
-    step(k);
-  }), k);
+  await page.evaluate(
+    (k) =>
+      new Promise<void>((r) => {
+        const step = (i: number) => (i <= 0 ? r() : requestAnimationFrame(() => step(i - 1)));
+        step(k);
+      }),
+    k,
+  );
 }
 
 /** Coverage mask of the main 3D canvas (alpha > 0 on a transparent clear), every 3rd pixel. */
@@ -48,11 +52,17 @@ function iou(a: { on: number[] }, b: { on: number[] }): number {
 }
 
 function bbox(m: { w: number; on: number[] }): { w: number; h: number } {
-  let x0 = Infinity, x1 = -Infinity, y0 = Infinity, y1 = -Infinity;
+  let x0 = Infinity,
+    x1 = -Infinity,
+    y0 = Infinity,
+    y1 = -Infinity;
   for (const i of m.on) {
     const x = i % m.w;
     const y = Math.floor(i / m.w);
-    x0 = Math.min(x0, x); x1 = Math.max(x1, x); y0 = Math.min(y0, y); y1 = Math.max(y1, y);
+    x0 = Math.min(x0, x);
+    x1 = Math.max(x1, x);
+    y0 = Math.min(y0, y);
+    y1 = Math.max(y1, y);
   }
   return { w: x1 - x0 + 1, h: y1 - y0 + 1 };
 }
@@ -111,7 +121,9 @@ test('disk → vase: solved in the worker, U shown, plays; the last frame looks 
   expect(pv.fine).toBe(true); // the detailed surface, rebuilt per frame
   expect(during.playing).toBe('true');
   expect(during.pillShown).toBe(true);
-  expect(during.pill).toMatch(new RegExp(`^Preview: ladder level ${pv.level}/${pv.nLevels} \\(${pv.nFrames} frames, U = [0-9.e+-]+\\) — solving`));
+  expect(during.pill).toMatch(
+    new RegExp(`^Preview: ladder level ${pv.level}/${pv.nLevels} \\(${pv.nFrames} frames, U = [0-9.e+-]+\\) — solving`),
+  );
   expect(during.label).toMatch(new RegExp(`^\\d+ / ${pv.nFrames - 1}$`));
   await solved3(page);
   expect(await page.evaluate(() => window.__view3d.preview)).toBeNull();
@@ -240,7 +252,12 @@ test('picking: four point pairs on the two surfaces make a quad; it is drawn and
   const a = (await page.locator('#host-pick-a canvas').boundingBox())!;
   const b = (await page.locator('#host-pick-b canvas').boundingBox())!;
   // A square around each view's centre, clicked in the same order on both keys.
-  const corners = [[-0.08, 0.06], [0.08, 0.06], [0.08, -0.05], [-0.08, -0.05]] as const;
+  const corners = [
+    [-0.08, 0.06],
+    [0.08, 0.06],
+    [0.08, -0.05],
+    [-0.08, -0.05],
+  ] as const;
   const at = (r: typeof a, [dx, dy]: readonly [number, number]) => [r.x + r.width * (0.5 + dx), r.y + r.height * (0.5 - dy)] as const;
   const colourAt = (sel: string, x: number, y: number) =>
     page.evaluate(
@@ -252,7 +269,12 @@ test('picking: four point pairs on the two surfaces make a quad; it is drawn and
         g.height = c.height;
         const ctx = g.getContext('2d')!;
         ctx.drawImage(c, 0, 0);
-        const px = ctx.getImageData(Math.round(((x - r.left) / r.width) * c.width), Math.round(((y - r.top) / r.height) * c.height), 1, 1).data;
+        const px = ctx.getImageData(
+          Math.round(((x - r.left) / r.width) * c.width),
+          Math.round(((y - r.top) / r.height) * c.height),
+          1,
+          1,
+        ).data;
         return [px[0]!, px[1]!, px[2]!, px[3]!];
       },
       [sel, x, y] as const,
@@ -315,15 +337,49 @@ test('errors: a bad problem file and a bad surface file are named; cancel stops 
   await expect(page.locator('#status')).toHaveAttribute('data-state', 'error');
   await expect(page.locator('#status')).toContainText('a.obj');
   expect((await page.evaluate(() => window.__view3d.error))?.code).toMatch(/surface/);
-  const twoD = { format: 'actual-morph/problem', version: 1, quads: [[0, 1, 2, 3]], keys: [[[0, 0], [1, 0], [1, 1], [0, 1]], [[0, 0], [1, 0], [1, 1], [0, 1]]] };
+  const twoD = {
+    format: 'actual-morph/problem',
+    version: 1,
+    quads: [[0, 1, 2, 3]],
+    keys: [
+      [
+        [0, 0],
+        [1, 0],
+        [1, 1],
+        [0, 1],
+      ],
+      [
+        [0, 0],
+        [1, 0],
+        [1, 1],
+        [0, 1],
+      ],
+    ],
+  };
   await page.setInputFiles('#open-file', { name: 'flat.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify(twoD)) });
   await expect(page.locator('#status')).toContainText('"dim": 3');
-  const square = [[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0]];
+  const square = [
+    [0, 0, 0],
+    [1, 0, 0],
+    [1, 1, 0],
+    [0, 1, 0],
+  ];
   const outOfRange = { format: 'actual-morph/problem', version: 1, dim: 3, quads: [[0, 1, 2, 9]], keys: [square, square] };
-  await page.setInputFiles('#open-file', { name: 'range.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify(outOfRange)) });
+  await page.setInputFiles('#open-file', {
+    name: 'range.json',
+    mimeType: 'application/json',
+    buffer: Buffer.from(JSON.stringify(outOfRange)),
+  });
   await expect(page.locator('#status')).toContainText('range.json: quad 0 refers to node 9');
   // A solve the core rejects: its message and code.
-  const bad = { format: 'actual-morph/problem', version: 1, dim: 3, quads: [[0, 1, 2, 3]], keys: [square, square], material: { young: 1, poisson: 0.7 } };
+  const bad = {
+    format: 'actual-morph/problem',
+    version: 1,
+    dim: 3,
+    quads: [[0, 1, 2, 3]],
+    keys: [square, square],
+    material: { young: 1, poisson: 0.7 },
+  };
   await page.setInputFiles('#open-file', { name: 'bad.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify(bad)) });
   await expect(page.locator('#status')).toHaveAttribute('data-state', 'error');
   await expect(page.locator('#status')).toContainText('The solve failed');
@@ -368,7 +424,13 @@ test('hostile surface files: parsed in the worker, named errors, the page never 
   // answers throughout (the parser runs in the worker).
   const t0 = Date.now();
   await page.setInputFiles('#open-file', [file('ply-empty-elements-hang.ply'), file('ply-empty-elements-hang.ply')]);
-  const lag = await page.evaluate(() => new Promise<number>((ok) => { const t = performance.now(); setTimeout(() => ok(performance.now() - t), 0); }));
+  const lag = await page.evaluate(
+    () =>
+      new Promise<number>((ok) => {
+        const t = performance.now();
+        setTimeout(() => ok(performance.now() - t), 0);
+      }),
+  );
   expect(lag).toBeLessThan(500);
   await expect(page.locator('#status')).not.toHaveAttribute('data-state', 'loading');
   expect(Date.now() - t0).toBeLessThan(10_000);

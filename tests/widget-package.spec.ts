@@ -42,7 +42,7 @@ function serve(root: string): Promise<Server> {
     const url = new URL(req.url ?? '/', 'http://x');
     let path = decodeURIComponent(url.pathname);
     let from = join(root, 'dist');
-    if (path.startsWith('/static/')) ((from = root), (path = path.slice('/static'.length)));
+    if (path.startsWith('/static/')) (from = root), (path = path.slice('/static'.length));
     if (path.endsWith('/')) path += 'index.html';
     const file = normalize(join(from, path));
     if (!file.startsWith(from) || !existsSync(file) || !statSync(file).isFile()) {
@@ -130,7 +130,8 @@ test.describe('the packed npm package in a separate project', () => {
     const assets = readdirSync(join(dir, 'dist/assets'));
     expect(assets.some((f) => /^worker-.*\.js$/.test(f))).toBe(true);
     expect(assets.some((f) => /\.wasm$/.test(f))).toBe(true);
-    for (const f of assets.filter((f) => f.endsWith('.js'))) expect(readFileSync(join(dir, 'dist/assets', f), 'utf8')).not.toContain('data:application/wasm');
+    for (const f of assets.filter((f) => f.endsWith('.js')))
+      expect(readFileSync(join(dir, 'dist/assets', f), 'utf8')).not.toContain('data:application/wasm');
 
     const problems = watchProblems(page);
     await page.goto(`${base}/`);

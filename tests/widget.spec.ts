@@ -70,7 +70,9 @@ async function advancing(page: Page, id: string): Promise<boolean> {
 async function drawn(page: Page, id: string, pane = 0): Promise<{ n: number; cx: number; cy: number; hash: number }> {
   return page.evaluate(
     ([id, pane]) => {
-      const c = (document.getElementById(id) as ActualMorphElement).shadowRoot!.querySelectorAll<HTMLCanvasElement>('canvas.view-canvas')[pane]!;
+      const c = (document.getElementById(id) as ActualMorphElement).shadowRoot!.querySelectorAll<HTMLCanvasElement>('canvas.view-canvas')[
+        pane
+      ]!;
       const g = document.createElement('canvas');
       g.width = c.width;
       g.height = c.height;
@@ -106,7 +108,9 @@ async function nextPaint(page: Page): Promise<void> {
 }
 
 test.describe('widget on the docs page', () => {
-  test('bar and gymnast solve and play under a strict CSP; a broken src shows its error in its box; the others keep playing', async ({ page }) => {
+  test('bar and gymnast solve and play under a strict CSP; a broken src shows its error in its box; the others keep playing', async ({
+    page,
+  }) => {
     test.setTimeout(60_000);
     const routed = await withCsp(page, STRICT_CSP);
     const problems = watchProblems(page);
@@ -244,7 +248,13 @@ test.describe('widget on the docs page', () => {
       el.steps = 8;
       el.colour = 'strain';
       el.setAttribute('method', 'lbfgs');
-      return { steps: el.getAttribute('steps'), colour: el.getAttribute('colour'), method: el.method, loop: el.loop, controls: el.controls };
+      return {
+        steps: el.getAttribute('steps'),
+        colour: el.getAttribute('colour'),
+        method: el.method,
+        loop: el.loop,
+        controls: el.controls,
+      };
     });
     expect(reflected).toEqual({ steps: '8', colour: 'strain', method: 'lbfgs', loop: true, controls: true });
     await page.waitForFunction(() => (document.getElementById('demo-inline') as ActualMorphElement).nFrames === 9);
@@ -262,7 +272,23 @@ test.describe('widget on the docs page', () => {
           el.id = 'demo-rejected';
           el.addEventListener('error', (e) => resolve((e as CustomEvent<{ code: string; message: string; quad?: number }>).detail));
           // Quad 0 runs clockwise.
-          el.problem = { quads: [[0, 3, 2, 1]], keys: [[[0, 0], [1, 0], [1, 1], [0, 1]], [[0, 0], [2, 0], [2, 1], [0, 1]]] };
+          el.problem = {
+            quads: [[0, 3, 2, 1]],
+            keys: [
+              [
+                [0, 0],
+                [1, 0],
+                [1, 1],
+                [0, 1],
+              ],
+              [
+                [0, 0],
+                [2, 0],
+                [2, 1],
+                [0, 1],
+              ],
+            ],
+          };
           document.getElementById('demo-inline')!.after(el);
         }),
     );
@@ -294,12 +320,20 @@ test.describe('widget on the docs page', () => {
     // Compare: physics, linear blend, ARAP side by side, in sync; the linear blend collapses the bar.
     const cmp = page.locator('#demo-compare');
     await cmp.scrollIntoViewIfNeeded();
-    await page.waitForFunction(() => Object.keys((document.getElementById('demo-compare') as ActualMorphElement).paths).length === 3, undefined, { timeout: 25_000 });
+    await page.waitForFunction(
+      () => Object.keys((document.getElementById('demo-compare') as ActualMorphElement).paths).length === 3,
+      undefined,
+      { timeout: 25_000 },
+    );
     await expect(cmp.locator('canvas.view-canvas')).toHaveCount(3);
     await expect(cmp.locator('.am-label')).toHaveCount(3);
     const e = await page.evaluate(() => {
       const p = (document.getElementById('demo-compare') as ActualMorphElement).paths;
-      return { physics: p.physics!.worstAreaChange, linear: p.linear!.worstAreaChange, frames: [p.physics!.nFrames, p.linear!.nFrames, p.arap!.nFrames] };
+      return {
+        physics: p.physics!.worstAreaChange,
+        linear: p.linear!.worstAreaChange,
+        frames: [p.physics!.nFrames, p.linear!.nFrames, p.arap!.nFrames],
+      };
     });
     expect(e.frames).toEqual([33, 33, 33]);
     expect(e.physics).toBeLessThan(0.1);

@@ -113,7 +113,8 @@ window.__morph = debug;
 const panel = new Panel();
 const client = new SolverClient({
   onRestart: (why) => {
-    if (why === 'worker-crashed' || why === 'worker-hung' || why === 'internal') banner('The solver stopped and was restarted; your project is intact.', 'info');
+    if (why === 'worker-crashed' || why === 'worker-hung' || why === 'internal')
+      banner('The solver stopped and was restarted; your project is intact.', 'info');
   },
 });
 const editor = new Editor($('#editor'));
@@ -252,7 +253,9 @@ function showError(message: string, code: string, where: { quad?: number; node?:
   if (code === 'incomplete') {
     // A normal step while picking point pairs, not a failure: the panes say what is next.
     panel.setStatus(message, 'info');
-    $('#view-label').textContent = shown ? 'The last solved path: finish your mesh in the editor to solve it' : 'Nothing solved yet: finish your mesh in the editor (the hint above the panes says what is next)';
+    $('#view-label').textContent = shown
+      ? 'The last solved path: finish your mesh in the editor to solve it'
+      : 'Nothing solved yet: finish your mesh in the editor (the hint above the panes says what is next)';
     editor.setError(null);
     bannerBox.clear('solve');
     return;
@@ -333,8 +336,15 @@ async function solveFull(): Promise<void> {
     clearError();
     baselines = null;
     accept(r, problem, true);
-    panel.setLadder(r.report.levels.map((l) => l.frames), 0, true);
-    panel.setStatus(`solved: ${r.nFrames} frames, U = ${fmt(r.energy, 4)} in ${r.report.total_ms.toFixed(0)} ms${r.report.converged ? '' : ' (not converged)'}`, 'ready');
+    panel.setLadder(
+      r.report.levels.map((l) => l.frames),
+      0,
+      true,
+    );
+    panel.setStatus(
+      `solved: ${r.nFrames} frames, U = ${fmt(r.energy, 4)} in ${r.report.total_ms.toFixed(0)} ms${r.report.converged ? '' : ' (not converged)'}`,
+      'ready',
+    );
     document.body.dataset.solved = String(debug.solves);
     if (mode === 'compare') void updateCompare();
     autosave();
@@ -368,8 +378,10 @@ function warmStart(problem: Problem, steps: number): Float64Array | undefined {
   const nNodes = problem.keys[0]?.length ?? 0;
   // The path on screen may have more steps (the full solve): take every stride-th frame.
   const shownSteps = (s.result.nFrames - 1) / (nk - 1);
-  if (s.problem.keys.length !== nk || s.result.nNodes !== nNodes || !Number.isInteger(shownSteps) || shownSteps % steps !== 0) return undefined;
-  if (s.quads.length !== 4 * problem.quads.length || !problem.quads.every((q, i) => q.every((n, j) => s.quads[4 * i + j] === n))) return undefined;
+  if (s.problem.keys.length !== nk || s.result.nNodes !== nNodes || !Number.isInteger(shownSteps) || shownSteps % steps !== 0)
+    return undefined;
+  if (s.quads.length !== 4 * problem.quads.length || !problem.quads.every((q, i) => q.every((n, j) => s.quads[4 * i + j] === n)))
+    return undefined;
   const m = 2 * nNodes;
   const stride = shownSteps / steps;
   const start = new Float64Array(((nk - 1) * steps + 1) * m);
@@ -415,7 +427,8 @@ async function solveLive(): Promise<void> {
     const live: SolveOptions = { ...options, steps: LIVE_STEPS, init: 'arap' };
     const start = debug.liveWarm ? warmStart(problem, LIVE_STEPS) : undefined;
     const r = await client.solve(problem, live, undefined, start).catch((e: unknown) => {
-      if (isSolverError(e, 'no-valid-start') || isSolverError(e, 'bad-option')) return client.solve(problem, { ...live, init: options.init });
+      if (isSolverError(e, 'no-valid-start') || isSolverError(e, 'bad-option'))
+        return client.solve(problem, { ...live, init: options.init });
       throw e;
     });
     if (gen === fullGen) {
@@ -476,7 +489,13 @@ async function updateCompare(): Promise<void> {
     try {
       const [lin, arap] = await Promise.all([client.baseline(s.problem, opts, 'linear'), client.baseline(s.problem, opts, 'arap')]);
       if (shown !== s) return;
-      baselines = { forProblem: key, results: new Map([['linear', lin], ['arap', arap]]) };
+      baselines = {
+        forProblem: key,
+        results: new Map([
+          ['linear', lin],
+          ['arap', arap],
+        ]),
+      };
       debug.baselines = { linear: lin, arap };
       panel.showResult(s.result, [lin, arap], barLength(s.result));
     } catch (e) {
@@ -517,7 +536,8 @@ async function otherEnergyPath(s: NonNullable<typeof shown>): Promise<PathResult
 
 function setMode(m: Mode): void {
   mode = m;
-  for (const b of document.querySelectorAll<HTMLButtonElement>('button[data-mode]')) b.setAttribute('aria-pressed', String(b.dataset.mode === m));
+  for (const b of document.querySelectorAll<HTMLButtonElement>('button[data-mode]'))
+    b.setAttribute('aria-pressed', String(b.dataset.mode === m));
   $('#stage-main').hidden = m !== 'morph';
   $('#compare').hidden = m !== 'compare';
   $('#editor').hidden = m !== 'edit';
@@ -561,7 +581,8 @@ function loadDemo(id: string): void {
   edited = false;
   shown = null;
   syncControls();
-  for (const b of document.querySelectorAll<HTMLButtonElement>('[data-demo]')) b.setAttribute('aria-pressed', String(b.dataset.demo === id));
+  for (const b of document.querySelectorAll<HTMLButtonElement>('[data-demo]'))
+    b.setAttribute('aria-pressed', String(b.dataset.demo === id));
   pb.seek(0);
   preview(p);
   pb.play();
@@ -587,14 +608,18 @@ function syncControls(): void {
   ($('#colour') as HTMLSelectElement).value = display.colour;
   ($('#wireframe') as HTMLInputElement).checked = display.wireframe;
   ($('#onion') as HTMLSelectElement).value = String(display.onionEvery);
-  for (const b of document.querySelectorAll<HTMLButtonElement>('[data-demo]')) b.setAttribute('aria-pressed', String(b.dataset.demo === demoId));
+  for (const b of document.querySelectorAll<HTMLButtonElement>('[data-demo]'))
+    b.setAttribute('aria-pressed', String(b.dataset.demo === demoId));
   $('#legend').hidden = display.colour !== 'energy';
 }
 
 function setDisplay(d: Partial<Display>): void {
   display = { ...display, ...d };
   if (d.colour === 'image' && !editor.backgrounds.get(0))
-    banner('“Source image” paints the picture of key A onto the material, and there is none yet: in Edit, use “Image…” on the Source pane (or drop a picture there). Coloured bands until then.', 'info');
+    banner(
+      '“Source image” paints the picture of key A onto the material, and there is none yet: in Edit, use “Image…” on the Source pane (or drop a picture there). Coloured bands until then.',
+      'info',
+    );
   view.setStyle(display);
   compare.setStyle(display);
   $('#legend').hidden = display.colour !== 'energy';
@@ -630,7 +655,8 @@ function autosave(): void {
 function bindControls(): void {
   bindDrawer();
   demoButtons($('.demos'), DEMOS, (d) => loadDemo(d.id));
-  for (const b of document.querySelectorAll<HTMLButtonElement>('button[data-mode]')) b.addEventListener('click', () => setMode(b.dataset.mode as Mode));
+  for (const b of document.querySelectorAll<HTMLButtonElement>('button[data-mode]'))
+    b.addEventListener('click', () => setMode(b.dataset.mode as Mode));
   $('#play').addEventListener('click', () => pb.toggle());
   $('#prev').addEventListener('click', () => pb.step(-1));
   $('#next').addEventListener('click', () => pb.step(1));
@@ -725,8 +751,15 @@ async function resume(problem: Problem, spec: DetailDemoSpec | undefined): Promi
   else if (spec) void detail.loadDemo(spec, problem);
   if (path) {
     accept(path, problem, true);
-    panel.setLadder(path.report.levels.map((l) => l.frames), 0, true);
-    panel.setStatus(`restored: ${path.nFrames} frames, U = ${fmt(path.energy, 4)} (solved before the reload; the inputs are unchanged)`, 'ready');
+    panel.setLadder(
+      path.report.levels.map((l) => l.frames),
+      0,
+      true,
+    );
+    panel.setStatus(
+      `restored: ${path.nFrames} frames, U = ${fmt(path.energy, 4)} (solved before the reload; the inputs are unchanged)`,
+      'ready',
+    );
     debug.restoredPath = true;
     document.body.dataset.solved = 'restored';
   } else {

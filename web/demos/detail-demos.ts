@@ -78,7 +78,13 @@ function paintFigure(k: number, rings: Float64Array[], rect: Box, key: Float64Ar
     g.stroke();
   } else {
     g.fillStyle = '#f2c230';
-    for (const [x, y] of [[0.7, 3.2], [2.2, 2.6], [1.2, 1.5], [2.4, 0.6], [0.5, 0.5]] as const) {
+    for (const [x, y] of [
+      [0.7, 3.2],
+      [2.2, 2.6],
+      [1.2, 1.5],
+      [2.4, 0.6],
+      [0.5, 0.5],
+    ] as const) {
       g.beginPath();
       for (let i = 0; i < 10; i++) {
         const r = i % 2 ? 0.12 : 0.3;

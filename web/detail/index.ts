@@ -41,7 +41,11 @@ declare global {
   }
 }
 
-function el<K extends keyof HTMLElementTagNameMap>(tag: K, props: Record<string, unknown> = {}, ...kids: (Node | string)[]): HTMLElementTagNameMap[K] {
+function el<K extends keyof HTMLElementTagNameMap>(
+  tag: K,
+  props: Record<string, unknown> = {},
+  ...kids: (Node | string)[]
+): HTMLElementTagNameMap[K] {
   const e = document.createElement(tag);
   Object.assign(e, props);
   e.append(...kids);
@@ -187,9 +191,25 @@ export class DetailController {
       this.status,
     );
     this.opts.append(
-      el('label', { className: 'row', title: 'As drawn: SVG user units are mesh units (y flipped). Fit: the outline is scaled and moved to the key mesh’s area and centre.' }, 'Placement', place),
+      el(
+        'label',
+        {
+          className: 'row',
+          title:
+            'As drawn: SVG user units are mesh units (y flipped). Fit: the outline is scaled and moved to the key mesh’s area and centre.',
+        },
+        'Placement',
+        place,
+      ),
       el('label', { className: 'row', title: 'Elevation samples per boundary edge (the same on every key)' }, 'Samples per edge', res),
-      el('div', { className: 'detail-show' }, check('detail-outline', 'Outline', 'outline'), check('detail-fill', 'Filled shape', 'fill'), check('detail-image', 'Image morph', 'image'), check('detail-mesh', 'Mesh', 'mesh')),
+      el(
+        'div',
+        { className: 'detail-show' },
+        check('detail-outline', 'Outline', 'outline'),
+        check('detail-fill', 'Filled shape', 'fill'),
+        check('detail-image', 'Image morph', 'image'),
+        check('detail-mesh', 'Mesh', 'mesh'),
+      ),
       clear,
     );
     this.renderKeys();
@@ -209,7 +229,13 @@ export class DetailController {
         image.value = '';
         if (f) void this.importImage(k, f);
       });
-      const draw = el('button', { type: 'button', className: 'file-btn', id: `detail-draw-${k}`, textContent: 'Draw', title: `Draw key ${keyName(k)}’s outline by hand over the view` });
+      const draw = el('button', {
+        type: 'button',
+        className: 'file-btn',
+        id: `detail-draw-${k}`,
+        textContent: 'Draw',
+        title: `Draw key ${keyName(k)}’s outline by hand over the view`,
+      });
       draw.addEventListener('click', () => void this.drawKey(k));
       const info = s.error
         ? el('span', { className: 'detail-info bad', textContent: s.error })
@@ -460,7 +486,7 @@ export class DetailController {
       const placed = this.slots.map((_, k) => this.placed(k)!);
       const pts: number[] = [];
       const sizes: number[] = [];
-      for (const o of placed) for (const r of o.rings) (pts.push(...r), sizes.push(r.length / 2));
+      for (const o of placed) for (const r of o.rings) pts.push(...r), sizes.push(r.length / 2);
       const d = c.buildDetail(
         new Uint32Array(p.quads.flat()),
         new Float64Array(p.keys.flat(2)),
@@ -500,18 +526,33 @@ export class DetailController {
       this.onError?.(null);
       this.setDetail(d);
       // Fit the view to the mesh path and the outlines.
-      const all = placed.map((o) => ringsBox(o.rings)).reduce((a, b) => ({ minX: Math.min(a.minX, b.minX), minY: Math.min(a.minY, b.minY), maxX: Math.max(a.maxX, b.maxX), maxY: Math.max(a.maxY, b.maxY) }));
+      const all = placed
+        .map((o) => ringsBox(o.rings))
+        .reduce((a, b) => ({
+          minX: Math.min(a.minX, b.minX),
+          minY: Math.min(a.minY, b.minY),
+          maxX: Math.max(a.maxX, b.maxX),
+          maxY: Math.max(a.maxY, b.maxY),
+        }));
       // A little room on top for the view's caption.
       const extra = { ...all, maxY: all.maxY + 0.06 * (all.maxY - all.minY) };
       this.view.fitExtra = extra;
       const box = this.view.pathBox();
-      if (box) this.view.fit({ minX: Math.min(box.minX, extra.minX), minY: Math.min(box.minY, extra.minY), maxX: Math.max(box.maxX, extra.maxX), maxY: Math.max(box.maxY, extra.maxY) });
+      if (box)
+        this.view.fit({
+          minX: Math.min(box.minX, extra.minX),
+          minY: Math.min(box.minY, extra.minY),
+          maxX: Math.max(box.maxX, extra.maxX),
+          maxY: Math.max(box.maxY, extra.maxY),
+        });
       const missed = placed.map((_, k) => d.missed(k).reduce((a, b) => a + b, 0));
       const warn = this.slots.flatMap((s) => s.source?.warnings ?? []);
-      this.buildNote = (
+      this.buildNote =
         `${d.nEdges} boundary edges × ${d.resolution + 1} samples per key, built in ${ms.toFixed(0)} ms` +
-          (missed.some((m) => m > 0) ? ` (${missed.map((m, k) => `${m} in ${keyName(k)}`).join(', ')} samples missed the outline, interpolated)` : '') +
-          (warn.length ? `; ${warn.join('; ')}` : ''));
+        (missed.some((m) => m > 0)
+          ? ` (${missed.map((m, k) => `${m} in ${keyName(k)}`).join(', ')} samples missed the outline, interpolated)`
+          : '') +
+        (warn.length ? `; ${warn.join('; ')}` : '');
       this.imageNote = '';
       this.showNote();
       this.renderKeys();
@@ -521,7 +562,10 @@ export class DetailController {
       this.fitScale = [];
       this.setDetail(null);
       const who = de.key !== undefined ? `Key ${keyName(de.key)}: ` : '';
-      const hint = de.code === 'outline-not-covered' && this.placement === 'drawn' ? ' (if the SVG is drawn at another scale, choose Placement “fit to mesh”)' : '';
+      const hint =
+        de.code === 'outline-not-covered' && this.placement === 'drawn'
+          ? ' (if the SVG is drawn at another scale, choose Placement “fit to mesh”)'
+          : '';
       const msg = `${who}${de.message}${hint}`;
       this.debug.error = { code: de.code, message: msg, ...(de.key !== undefined ? { key: de.key } : {}) };
       if (de.key !== undefined && this.slots[de.key]) this.slots[de.key]!.error = de.code;
@@ -565,10 +609,19 @@ export class DetailController {
     const t0 = performance.now();
     this.debug.grid = null;
     this.layer.image
-      .prepare(d, new Uint32Array(p.quads.flat()), keys, images, b, GRID_CELLS, () => gen === this.gridGen && this.detail === d, (f) => {
-        this.imageNote = f < 1 ? `image morph: locating grid points ${Math.round(100 * f)} %` : '';
-        this.showNote();
-      })
+      .prepare(
+        d,
+        new Uint32Array(p.quads.flat()),
+        keys,
+        images,
+        b,
+        GRID_CELLS,
+        () => gen === this.gridGen && this.detail === d,
+        (f) => {
+          this.imageNote = f < 1 ? `image morph: locating grid points ${Math.round(100 * f)} %` : '';
+          this.showNote();
+        },
+      )
       .then((stats) => {
         if (!stats) return;
         this.debug.grid = { ...stats, ms: performance.now() - t0 };
@@ -580,4 +633,3 @@ export class DetailController {
     this.layer.invalidate();
   }
 }
-

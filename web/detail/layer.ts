@@ -48,7 +48,8 @@ function inside(r: Float64Array, x: number, y: number): boolean {
   return c;
 }
 
-const toV2 = (r: Float64Array): THREE.Vector2[] => Array.from({ length: r.length / 2 }, (_, i) => new THREE.Vector2(r[2 * i], r[2 * i + 1]));
+const toV2 = (r: Float64Array): THREE.Vector2[] =>
+  Array.from({ length: r.length / 2 }, (_, i) => new THREE.Vector2(r[2 * i], r[2 * i + 1]));
 
 /** Triangles (flat x, y, z positions) filling rings by the even-odd rule (holes in outer rings). */
 export function fillTriangles(rs: Rings, z: number): Float32Array {
@@ -97,7 +98,10 @@ export class DetailLayer {
     );
     this.fill.renderOrder = 5;
     this.fill.frustumCulled = false;
-    this.line = new THREE.Mesh(this.lineGeometry, new THREE.MeshBasicMaterial({ color: INK, depthTest: false, depthWrite: false, side: THREE.DoubleSide }));
+    this.line = new THREE.Mesh(
+      this.lineGeometry,
+      new THREE.MeshBasicMaterial({ color: INK, depthTest: false, depthWrite: false, side: THREE.DoubleSide }),
+    );
     this.line.renderOrder = 8;
     this.line.frustumCulled = false;
     this.wire = new THREE.LineSegments(

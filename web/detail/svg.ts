@@ -19,7 +19,23 @@ export interface SvgOutline {
 
 const SVG_NS = 'http://www.w3.org/2000/svg';
 /** Containers whose content is not drawn where it stands. */
-const SKIP = new Set(['defs', 'clipPath', 'mask', 'symbol', 'marker', 'pattern', 'metadata', 'title', 'desc', 'style', 'script', 'foreignObject', 'linearGradient', 'radialGradient', 'filter']);
+const SKIP = new Set([
+  'defs',
+  'clipPath',
+  'mask',
+  'symbol',
+  'marker',
+  'pattern',
+  'metadata',
+  'title',
+  'desc',
+  'style',
+  'script',
+  'foreignObject',
+  'linearGradient',
+  'radialGradient',
+  'filter',
+]);
 const SHAPES = new Set(['path', 'rect', 'circle', 'ellipse', 'polygon', 'polyline', 'line']);
 
 function num(el: Element, name: string, fallback = 0): number {
@@ -99,7 +115,12 @@ function hidden(el: Element): boolean {
  * `malformed-svg-path` (with the element and position), `empty-outline`, and the core's.
  */
 export function parseSvgOutline(c: Core, text: string, tolerance = 0.004): SvgOutline {
-  if (!text.replace(/^\uFEFF/, '').trimStart().startsWith('<')) {
+  if (
+    !text
+      .replace(/^\uFEFF/, '')
+      .trimStart()
+      .startsWith('<')
+  ) {
     throw new DetailError('not an SVG file: an SVG outline is XML text starting with “<” (pictures go to “Image…”)', 'malformed-svg');
   }
   const doc = new DOMParser().parseFromString(text, 'image/svg+xml');
@@ -111,7 +132,10 @@ export function parseSvgOutline(c: Core, text: string, tolerance = 0.004): SvgOu
   }
   const root = doc.documentElement;
   if (root.localName !== 'svg' || root.namespaceURI !== SVG_NS) {
-    throw new DetailError(`not an SVG file: the root element is <${root.localName}>${root.localName === 'svg' ? ' without the SVG namespace (xmlns="http://www.w3.org/2000/svg")' : ''}`, 'malformed-svg');
+    throw new DetailError(
+      `not an SVG file: the root element is <${root.localName}>${root.localName === 'svg' ? ' without the SVG namespace (xmlns="http://www.w3.org/2000/svg")' : ''}`,
+      'malformed-svg',
+    );
   }
   const out: Rings = [];
   const warnings: string[] = [];
@@ -150,7 +174,8 @@ export function parseSvgOutline(c: Core, text: string, tolerance = 0.004): SvgOu
       shapes++;
       return;
     }
-    if (el.localName === 'use' || el.localName === 'text' || el.localName === 'image') warnings.push(`${describe(el)} is not an outline and was ignored`);
+    if (el.localName === 'use' || el.localName === 'text' || el.localName === 'image')
+      warnings.push(`${describe(el)} is not an outline and was ignored`);
     for (const ch of el.children) walk(ch);
   };
   walk(root);
@@ -164,8 +189,14 @@ export function parseSvgOutline(c: Core, text: string, tolerance = 0.004): SvgOu
 }
 
 function rootBox(root: Element): Box | null {
-  const vb = (root.getAttribute('viewBox') ?? '').trim().split(/[\s,]+/).map(Number);
-  let [x, y, w, h] = vb.length === 4 && vb.every(Number.isFinite) ? vb : [0, 0, parseFloat(root.getAttribute('width') ?? ''), parseFloat(root.getAttribute('height') ?? '')];
+  const vb = (root.getAttribute('viewBox') ?? '')
+    .trim()
+    .split(/[\s,]+/)
+    .map(Number);
+  const [x, y, w, h] =
+    vb.length === 4 && vb.every(Number.isFinite)
+      ? vb
+      : [0, 0, parseFloat(root.getAttribute('width') ?? ''), parseFloat(root.getAttribute('height') ?? '')];
   if (!(w! > 0 && h! > 0)) return null;
   return { minX: x!, maxX: x! + w!, minY: 0 - (y! + h!), maxY: 0 - y! };
 }

@@ -246,7 +246,10 @@ class Pane {
     const [w, h] = this.size;
     this.svg.setAttribute('viewBox', `0 0 ${w} ${h}`);
     const sel = ed.selected && 'node' in ed.selected ? `, point ${ed.selected.node + 1} selected` : '';
-    this.svg.setAttribute('aria-label', `${this.side === 'source' ? 'Source' : 'Target'} pane, key ${M.keyName(this.key)}: ${key.length} points${sel}. [ and ] pick a point, the arrow keys move it.`);
+    this.svg.setAttribute(
+      'aria-label',
+      `${this.side === 'source' ? 'Source' : 'Target'} pane, key ${M.keyName(this.key)}: ${key.length} points${sel}. [ and ] pick a point, the arrow keys move it.`,
+    );
     const parts: SVGElement[] = [];
     const bg = ed.backgrounds.get(this.key);
     if (bg) {
@@ -473,7 +476,8 @@ export class Editor {
   setTool(t: Tool): void {
     this.tool = t;
     this.quadPick = [];
-    for (const b of this.toolbar.querySelectorAll<HTMLButtonElement>('[data-tool]')) b.setAttribute('aria-pressed', String(b.dataset.tool === t));
+    for (const b of this.toolbar.querySelectorAll<HTMLButtonElement>('[data-tool]'))
+      b.setAttribute('aria-pressed', String(b.dataset.tool === t));
     this.render();
   }
 
@@ -487,7 +491,12 @@ export class Editor {
     const e = M.extent(this.project);
     let b = e ?? { minX: -5, minY: -4, maxX: 5, maxY: 4 };
     for (const bg of this.backgrounds.values())
-      b = { minX: Math.min(b.minX, bg.rect.minX), minY: Math.min(b.minY, bg.rect.minY), maxX: Math.max(b.maxX, bg.rect.maxX), maxY: Math.max(b.maxY, bg.rect.maxY) };
+      b = {
+        minX: Math.min(b.minX, bg.rect.minX),
+        minY: Math.min(b.minY, bg.rect.minY),
+        maxX: Math.max(b.maxX, bg.rect.maxX),
+        maxY: Math.max(b.maxY, bg.rect.maxY),
+      };
     const w = Math.max(b.maxX - b.minX, 1);
     const h = Math.max(b.maxY - b.minY, 1);
     const m = 0.12 * Math.max(w, h);
@@ -525,7 +534,8 @@ export class Editor {
     this.hint.hidden = !hint;
     const info = this.toolbar.querySelector<HTMLElement>('.editor-info');
     if (info) {
-      info.textContent = `${M.nNodes(this.project)} points · ${this.project.quads.length} quads · ${this.project.keys.length} keys` +
+      info.textContent =
+        `${M.nNodes(this.project)} points · ${this.project.quads.length} quads · ${this.project.keys.length} keys` +
         (this.tool === 'quad' ? ` · picked ${this.quadPick.map((n) => n + 1).join(', ') || '—'}` : '');
     }
   }
@@ -566,7 +576,8 @@ export class Editor {
 
   private bindToolbar(): void {
     const tb = this.toolbar;
-    for (const b of tb.querySelectorAll<HTMLButtonElement>('[data-tool]')) b.addEventListener('click', () => this.setTool(b.dataset.tool as Tool));
+    for (const b of tb.querySelectorAll<HTMLButtonElement>('[data-tool]'))
+      b.addEventListener('click', () => this.setTool(b.dataset.tool as Tool));
     const act = (name: string, f: () => void) => tb.querySelector(`[data-act=${name}]`)?.addEventListener('click', f);
     act('undo', () => this.undo());
     act('redo', () => this.redo());
@@ -597,7 +608,11 @@ export class Editor {
       const nk = this.newKey();
       if (nk && nk.shape.length === M.nNodes(this.project)) {
         const p = M.clone(this.project);
-        p.keys.splice(nk.at, 0, nk.shape.map((v) => [v[0], v[1]] as Vec2));
+        p.keys.splice(
+          nk.at,
+          0,
+          nk.shape.map((v) => [v[0], v[1]] as Vec2),
+        );
         this.commit(p);
         this.panes[1]!.key = nk.at;
       } else {

@@ -17,7 +17,8 @@ export function editorMessage(e: CoreError): string {
   const k = e.key !== undefined ? keyName(e.key) : null;
   switch (e.code) {
     case 'clockwise-quad':
-      if (q && k) return `The quad in red (quad ${q} of key ${k}) is turned inside out: its corners run clockwise. Drag its points back, or undo.`;
+      if (q && k)
+        return `The quad in red (quad ${q} of key ${k}) is turned inside out: its corners run clockwise. Drag its points back, or undo.`;
       break;
     case 'degenerate-quad':
       if (q && k) return `The quad in red (quad ${q} of key ${k}) is flat or folded. Drag its points apart, or undo.`;

@@ -71,7 +71,8 @@ export function toProblem(p: Project): Problem | Incomplete {
   if (nNodes(p) === 0) return { message: 'No points yet: click on the source pane to place point 1.' };
   for (let k = 0; k < p.keys.length; k++) {
     const n = p.keys[k]!.findIndex((v) => v === null);
-    if (n >= 0) return { message: `Point ${n + 1} is not placed in key ${keyName(k)} yet: click on that key’s pane to place it.`, node: n, key: k };
+    if (n >= 0)
+      return { message: `Point ${n + 1} is not placed in key ${keyName(k)} yet: click on that key’s pane to place it.`, node: n, key: k };
   }
   const used = new Set(p.quads.flat());
   const free = Array.from({ length: nNodes(p) }, (_, n) => n).filter((n) => !used.has(n));
@@ -232,10 +233,7 @@ export function refine(p: Project): Project | { error: string } {
     const bc = edge(b, c);
     const cd = edge(c, d);
     const da = edge(d, a);
-    const m = add((k) => [
-      (k[a]![0] + k[b]![0] + k[c]![0] + k[d]![0]) / 4,
-      (k[a]![1] + k[b]![1] + k[c]![1] + k[d]![1]) / 4,
-    ]);
+    const m = add((k) => [(k[a]![0] + k[b]![0] + k[c]![0] + k[d]![0]) / 4, (k[a]![1] + k[b]![1] + k[c]![1] + k[d]![1]) / 4]);
     quads.push([a, ab, m, da], [ab, b, bc, m], [m, bc, c, cd], [da, m, cd, d]);
   }
   q.quads = quads;
@@ -245,7 +243,11 @@ export function refine(p: Project): Project | { error: string } {
 /** Insert a copy of key `k` after it. */
 export function addKey(p: Project, k: number): Project {
   const q = clone(p);
-  q.keys.splice(k + 1, 0, q.keys[k]!.map((v) => (v ? ([v[0], v[1]] as Vec2) : null)));
+  q.keys.splice(
+    k + 1,
+    0,
+    q.keys[k]!.map((v) => (v ? ([v[0], v[1]] as Vec2) : null)),
+  );
   return q;
 }
 

@@ -21,7 +21,11 @@ function ownsKey(t: EventTarget | null, key: string): boolean {
 let clicked: Element | null = null;
 
 export function bindKeys(pb: Playback, enabled: () => boolean = () => true): void {
-  window.addEventListener('pointerdown', (ev) => (clicked = ev.target instanceof Element ? ev.target.closest('button, a, summary') : null), true);
+  window.addEventListener(
+    'pointerdown',
+    (ev) => (clicked = ev.target instanceof Element ? ev.target.closest('button, a, summary') : null),
+    true,
+  );
   window.addEventListener('focusin', (ev) => {
     if (ev.target !== clicked) clicked = null;
   });

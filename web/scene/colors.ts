@@ -4,10 +4,7 @@
 export type ColourMode = 'bands' | 'checker' | 'energy' | 'image';
 
 /** Rainbow bands, red → violet (10 along the long axis, as in the paper's coloured bar). */
-export const BAND_COLOURS = [
-  '#d7263d', '#f0592b', '#f7a21b', '#f2d500', '#8cc63f',
-  '#2e9e5b', '#1ba6b8', '#2470c7', '#5a3fb5', '#a33ab8',
-];
+export const BAND_COLOURS = ['#d7263d', '#f0592b', '#f7a21b', '#f2d500', '#8cc63f', '#2e9e5b', '#1ba6b8', '#2470c7', '#5a3fb5', '#a33ab8'];
 
 /**
  * A texture image over the source key's bounding box (u along x, v along y; the canvas
@@ -54,9 +51,17 @@ export function textureCanvas(mode: 'bands' | 'checker', width: number, height: 
 
 /** Viridis, sampled (t ∈ [0, 1] → sRGB 0..1). */
 const VIRIDIS: [number, number, number][] = [
-  [0.267, 0.005, 0.329], [0.283, 0.141, 0.458], [0.254, 0.265, 0.53], [0.207, 0.372, 0.553],
-  [0.164, 0.471, 0.558], [0.128, 0.567, 0.551], [0.135, 0.659, 0.518], [0.267, 0.749, 0.441],
-  [0.478, 0.821, 0.318], [0.741, 0.873, 0.15], [0.993, 0.906, 0.144],
+  [0.267, 0.005, 0.329],
+  [0.283, 0.141, 0.458],
+  [0.254, 0.265, 0.53],
+  [0.207, 0.372, 0.553],
+  [0.164, 0.471, 0.558],
+  [0.128, 0.567, 0.551],
+  [0.135, 0.659, 0.518],
+  [0.267, 0.749, 0.441],
+  [0.478, 0.821, 0.318],
+  [0.741, 0.873, 0.15],
+  [0.993, 0.906, 0.144],
 ];
 
 export function heat(t: number): [number, number, number] {

@@ -24,7 +24,13 @@ export function gridWeights(k: number): Float32Array {
 }
 
 /** Evaluate Σ Nₐ Xₐ for quad `q` (corner node ids) of a flat coordinate frame. */
-export function interpolate(frame: ArrayLike<number>, off: number, q: ArrayLike<number>, w: ArrayLike<number>, wi: number): [number, number] {
+export function interpolate(
+  frame: ArrayLike<number>,
+  off: number,
+  q: ArrayLike<number>,
+  w: ArrayLike<number>,
+  wi: number,
+): [number, number] {
   let x = 0;
   let y = 0;
   for (let a = 0; a < 4; a++) {

@@ -23,7 +23,7 @@ function cut(poly: Vert[], key: 'a' | 'b', level: number): Vert[][] {
     const p = poly[i]!;
     const q = poly[(i + 1) % poly.length]!;
     (p[key] < level ? lo : hi).push(p);
-    if ((p[key] < level) !== (q[key] < level)) {
+    if (p[key] < level !== q[key] < level) {
       const f = (level - p[key]) / (q[key] - p[key]);
       const v = { xi: p.xi + f * (q.xi - p.xi), eta: p.eta + f * (q.eta - p.eta), a: p.a + f * (q.a - p.a), b: p.b + f * (q.b - p.b) };
       v[key] = level;
@@ -50,7 +50,14 @@ function cutLattice(poly: Vert[]): Vert[][] {
   return pieces;
 }
 
-export function frameSvg(quads: Uint32Array, source: Float64Array, r: PathResult, frame: number, colour: ColourMode, wireframe: boolean): string {
+export function frameSvg(
+  quads: Uint32Array,
+  source: Float64Array,
+  r: PathResult,
+  frame: number,
+  colour: ColourMode,
+  wireframe: boolean,
+): string {
   const nn = r.nNodes;
   const off = frame * nn * 2;
   const fr = r.frames.subarray(off, off + 2 * nn);
@@ -91,7 +98,7 @@ export function frameSvg(quads: Uint32Array, source: Float64Array, r: PathResult
     shape(xi, eta, n);
     let x = 0;
     let y = 0;
-    for (let k = 0; k < 4; k++) ((x += n[k]! * xy[2 * q[k]!]!), (y += n[k]! * xy[2 * q[k]! + 1]!));
+    for (let k = 0; k < 4; k++) (x += n[k]! * xy[2 * q[k]!]!), (y += n[k]! * xy[2 * q[k]! + 1]!);
     return [x, y];
   };
   for (let e = 0; e < nq; e++) {

@@ -108,8 +108,7 @@ class Body {
     this.geometry.setAttribute('flag', new THREE.BufferAttribute(this.flag, 1));
     const local = new Float32Array(nq * vpq * 2);
     for (let e = 0, p = 0; e < nq; e++)
-      for (let j = 0; j <= SUB; j++)
-        for (let i = 0; i <= SUB; i++) ((local[p++] = -1 + (2 * i) / SUB), (local[p++] = -1 + (2 * j) / SUB));
+      for (let j = 0; j <= SUB; j++) for (let i = 0; i <= SUB; i++) (local[p++] = -1 + (2 * i) / SUB), (local[p++] = -1 + (2 * j) / SUB);
     this.geometry.setAttribute('local', new THREE.BufferAttribute(local, 2));
     this.mesh = new THREE.Mesh(this.geometry, material);
     this.mesh.frustumCulled = false;
@@ -268,7 +267,12 @@ export class MorphView {
     this.heatScale = data ? new HeatScale(data.result.energyDensity) : null;
     if (topologyChanged) this.rebuild();
     else this.updateUv();
-    if (fit && data) this.fit(this.fitExtra ? bounds([this.fitExtra.minX, this.fitExtra.minY, this.fitExtra.maxX, this.fitExtra.maxY], bounds(data.result.frames)) : bounds(data.result.frames));
+    if (fit && data)
+      this.fit(
+        this.fitExtra
+          ? bounds([this.fitExtra.minX, this.fitExtra.minY, this.fitExtra.maxX, this.fitExtra.maxY], bounds(data.result.frames))
+          : bounds(data.result.frames),
+      );
     this.frame = Math.min(this.frame, Math.max(0, this.nFrames - 1));
     this.refresh();
   }
@@ -332,11 +336,11 @@ export class MorphView {
   }
 
   private clear(): void {
-    for (const b of [this.body, ...this.onion]) if (b) (this.scene.remove(b.mesh, b.outline), b.dispose());
+    for (const b of [this.body, ...this.onion]) if (b) this.scene.remove(b.mesh, b.outline), b.dispose();
     this.onion = [];
     this.onionFor = { r: null, n: 0, colour: '' };
     this.body = null;
-    if (this.wire) (this.scene.remove(this.wire), this.wire.geometry.dispose());
+    if (this.wire) this.scene.remove(this.wire), this.wire.geometry.dispose();
     this.wire = null;
   }
 
@@ -451,7 +455,8 @@ export class MorphView {
     let bad = 0;
     for (let e = 0; e < nq; e++) bad += r.inverted[f * nq + e]!;
     this.warn.hidden = bad === 0;
-    this.warn.textContent = bad === nq ? `all ${nq} elements collapsed or inverted` : `${bad} of ${nq} elements inverted or collapsed (red)`;
+    this.warn.textContent =
+      bad === nq ? `all ${nq} elements collapsed or inverted` : `${bad} of ${nq} elements inverted or collapsed (red)`;
     this.updateOnion();
     this.requestRender();
   }

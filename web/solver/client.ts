@@ -96,12 +96,7 @@ export class SolverClient {
    * `SolveRequest.start`); a copy of it is transferred to the worker, so the caller's array
    * stays usable (e.g. the frames of the path on screen).
    */
-  async solve(
-    problem: Problem,
-    options: SolveOptions,
-    onProgress?: (p: ProgressInfo) => void,
-    start?: Float64Array,
-  ): Promise<PathResult> {
+  async solve(problem: Problem, options: SolveOptions, onProgress?: (p: ProgressInfo) => void, start?: Float64Array): Promise<PathResult> {
     if (this.solveId !== null) this.abortSolve('superseded', 'a newer solve replaced this one');
     const id = this.nextId++;
     this.solveId = id;
@@ -121,11 +116,7 @@ export class SolverClient {
    * `solve`. `onLevel` receives each ladder level's path as soon as it is found (the
    * arrays are the caller's), before the result.
    */
-  async solveText(
-    problem: ProblemText,
-    onProgress?: (p: ProgressInfo) => void,
-    onLevel?: (l: LevelInfo) => void,
-  ): Promise<PathResult> {
+  async solveText(problem: ProblemText, onProgress?: (p: ProgressInfo) => void, onLevel?: (l: LevelInfo) => void): Promise<PathResult> {
     if (this.solveId !== null) this.abortSolve('superseded', 'a newer solve replaced this one');
     const id = this.nextId++;
     this.solveId = id;

@@ -125,7 +125,7 @@ export function flatten(p: Problem, opts: SolveOptions): FlatProblem {
   const nNodes = p.keys[0]?.length ?? 0;
   const keys = new Float64Array(p.keys.length * nNodes * 2);
   let j = 0;
-  for (const key of p.keys) for (const [x, y] of key) ((keys[j++] = x), (keys[j++] = y));
+  for (const key of p.keys) for (const [x, y] of key) (keys[j++] = x), (keys[j++] = y);
   const optionsJson = JSON.stringify({
     young: p.material.young,
     poisson: p.material.poisson,

@@ -33,7 +33,11 @@ export function bindExports(c: ExportContext): void {
     const s = c.shown();
     if (!s) return;
     const d = c.display();
-    download(`${c.name()}-frame${c.pb.frame}.svg`, frameSvg(s.quads, s.source, s.result, c.pb.frame, d.colour, d.wireframe), 'image/svg+xml');
+    download(
+      `${c.name()}-frame${c.pb.frame}.svg`,
+      frameSvg(s.quads, s.source, s.result, c.pb.frame, d.colour, d.wireframe),
+      'image/svg+xml',
+    );
   });
   $('#export-webm').addEventListener('click', async () => {
     const s = c.shown();
@@ -52,5 +56,6 @@ export function bindExports(c: ExportContext): void {
     }
     c.pb.seek(c.pb.frame);
   });
-  for (const d of document.querySelectorAll('details.export button')) d.addEventListener('click', () => d.closest('details')!.removeAttribute('open'));
+  for (const d of document.querySelectorAll('details.export button'))
+    d.addEventListener('click', () => d.closest('details')!.removeAttribute('open'));
 }

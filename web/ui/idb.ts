@@ -44,6 +44,9 @@ export async function get<T>(key: string): Promise<T | null> {
 
 /** Store `value` under `key` (null deletes); true if it was written. */
 export async function put(key: string, value: unknown): Promise<boolean> {
-  const r = await run<IDBValidKey | undefined>('readwrite', (s) => (value === null ? s.delete(key) : s.put(value, key)) as IDBRequest<IDBValidKey | undefined>);
+  const r = await run<IDBValidKey | undefined>(
+    'readwrite',
+    (s) => (value === null ? s.delete(key) : s.put(value, key)) as IDBRequest<IDBValidKey | undefined>,
+  );
   return r !== undefined || value === null;
 }

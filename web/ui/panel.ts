@@ -15,7 +15,7 @@ export function ladderFrames(steps: number, nKeys: number): number[] {
   const out: number[] = [];
   let s = 2;
   const levels: number[] = [];
-  while (s < steps) (levels.push(s), (s *= 2));
+  while (s < steps) levels.push(s), (s *= 2);
   levels.push(steps);
   for (const l of levels) out.push((nKeys - 1) * l + 1);
   return out;

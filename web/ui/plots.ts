@@ -109,7 +109,15 @@ export function drawStepPlot(canvas: HTMLCanvasElement, series: Series[], curren
 
 export function reportTable(table: HTMLTableElement, report: SolveReport | null): void {
   const head = ['#', 'frames', 'iter.', 'U', '‖∇U‖', 'ms', 'stop'];
-  const titles = ['ladder level', 'frames at this level', 'iterations', 'energy U at the end of the level', 'gradient norm at the end', 'time (ms)', 'why the level stopped'];
+  const titles = [
+    'ladder level',
+    'frames at this level',
+    'iterations',
+    'energy U at the end of the level',
+    'gradient norm at the end',
+    'time (ms)',
+    'why the level stopped',
+  ];
   const rows = report?.levels ?? [];
   const thead = document.createElement('thead');
   const tr = document.createElement('tr');
@@ -124,7 +132,15 @@ export function reportTable(table: HTMLTableElement, report: SolveReport | null)
   const tbody = document.createElement('tbody');
   rows.forEach((l, i) => {
     const r = document.createElement('tr');
-    for (const v of [String(i + 1), String(l.frames), String(l.iterations), fmt(l.energy, 4), fmt(l.gradient_norm, 1), l.time_ms.toFixed(0), l.stop]) {
+    for (const v of [
+      String(i + 1),
+      String(l.frames),
+      String(l.iterations),
+      fmt(l.energy, 4),
+      fmt(l.gradient_norm, 1),
+      l.time_ms.toFixed(0),
+      l.stop,
+    ]) {
       const td = document.createElement('td');
       td.textContent = v;
       r.appendChild(td);

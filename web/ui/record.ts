@@ -1,12 +1,7 @@
 // Record the animation as WebM: MediaRecorder on the canvas's capture stream, stepping
 // through every frame at the playback rate.
 
-export async function recordWebm(
-  canvas: HTMLCanvasElement,
-  nFrames: number,
-  drawFrame: (f: number) => void,
-  fps = 30,
-): Promise<Blob> {
+export async function recordWebm(canvas: HTMLCanvasElement, nFrames: number, drawFrame: (f: number) => void, fps = 30): Promise<Blob> {
   if (typeof MediaRecorder === 'undefined' || !canvas.captureStream) throw new Error('this browser cannot record video');
   const stream = canvas.captureStream(fps);
   const type = ['video/webm;codecs=vp9', 'video/webm;codecs=vp8', 'video/webm'].find((t) => MediaRecorder.isTypeSupported(t));

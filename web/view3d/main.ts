@@ -75,7 +75,14 @@ interface View3dDebug {
   nNodes: number;
   detail: boolean;
   error: { code: string; message: string } | null;
-  timings: { solveRoundTripMs?: number; solveWorkerMs?: number; linearWorkerMs?: number; detailMs?: number; surfaceAtMs?: number; loadMs?: number };
+  timings: {
+    solveRoundTripMs?: number;
+    solveWorkerMs?: number;
+    linearWorkerMs?: number;
+    detailMs?: number;
+    surfaceAtMs?: number;
+    loadMs?: number;
+  };
   /** Draw key k's input shape in the main view instead of the path (null: the path again). */
   showKey: (k: number | null) => void;
   pick: () => { nodes: number; quads: number[][]; corners: number[]; pending: boolean };
@@ -101,7 +108,11 @@ const $ = <T extends HTMLElement = HTMLElement>(sel: string): T => {
 // ---- demos: every web/demos/3d/<name>.json with its surfaces <name>-<k>.(obj|ply|gltf|glb) ----
 const FILES = import.meta.glob('../demos/3d/*', { query: '?url', import: 'default', eager: true }) as Record<string, string>;
 const LABELS: Record<string, { label: string; title: string; order: number }> = {
-  vase: { label: 'Disk → vase', title: 'The paper’s Fig. 6: a circular disk morphs into a vase (shell patches + elevation maps)', order: 0 },
+  vase: {
+    label: 'Disk → vase',
+    title: 'The paper’s Fig. 6: a circular disk morphs into a vase (shell patches + elevation maps)',
+    order: 0,
+  },
   heads: { label: 'Heads', title: 'The paper’s Fig. 5: one human head into another, on a cube-sphere shell mesh', order: 1 },
 };
 interface Demo3 {
@@ -146,12 +157,19 @@ const debug: View3dDebug = {
     drawFrame(pb.frame);
     vSolve.render();
   },
-  pick: () => ({ nodes: picker.nodes.length, quads: picker.quads.map((q) => [...q]), corners: [...picker.corners], pending: !!picker.pending }),
+  pick: () => ({
+    nodes: picker.nodes.length,
+    quads: picker.quads.map((q) => [...q]),
+    corners: [...picker.corners],
+    pending: !!picker.pending,
+  }),
   pickClient: (side, p) => picker.client(side, p),
   surfaceVertices: (k, every) => {
     const s = loaded?.surfaces[k];
     const out: Vec3[] = [];
-    if (s) for (let i = 0; 3 * i < s.positions.length; i += every) out.push([s.positions[3 * i]!, s.positions[3 * i + 1]!, s.positions[3 * i + 2]!]);
+    if (s)
+      for (let i = 0; 3 * i < s.positions.length; i += every)
+        out.push([s.positions[3 * i]!, s.positions[3 * i + 1]!, s.positions[3 * i + 2]!]);
     return out;
   },
   renders: () => vSolve.renders,
@@ -189,24 +207,30 @@ class ShapeView {
   constructor(readonly vp: Viewport) {}
 
   reset(): void {
-    if (this.patch) (this.vp.root.remove(this.patch.group), this.patch.dispose());
-    if (this.fine) (this.vp.root.remove(this.fine.mesh), this.fine.dispose());
+    if (this.patch) this.vp.root.remove(this.patch.group), this.patch.dispose();
+    if (this.fine) this.vp.root.remove(this.fine.mesh), this.fine.dispose();
     this.patch = null;
     this.fine = null;
     this.fineTris = null;
   }
 
   /** Coarse positions x (nNodes × 3 at offset) and optional fine vertex positions over `tris`. */
-  show(quads: Uint32Array, n: number, x: ArrayLike<number>, offset: number, fine: { tris: Uint32Array; pos: ArrayLike<number> } | null): void {
+  show(
+    quads: Uint32Array,
+    n: number,
+    x: ArrayLike<number>,
+    offset: number,
+    fine: { tris: Uint32Array; pos: ArrayLike<number> } | null,
+  ): void {
     if (!this.patch || this.patch.nodes.geometry.getAttribute('position').count !== n || this.patch.quads !== quads) {
-      if (this.patch) (this.vp.root.remove(this.patch.group), this.patch.dispose());
+      if (this.patch) this.vp.root.remove(this.patch.group), this.patch.dispose();
       this.patch = new PatchMesh(quads, n);
       this.vp.root.add(this.patch.group);
     }
     this.patch.update(x, offset);
     if (fine) {
       if (!this.fine || this.fineTris !== fine.tris) {
-        if (this.fine) (this.vp.root.remove(this.fine.mesh), this.fine.dispose());
+        if (this.fine) this.vp.root.remove(this.fine.mesh), this.fine.dispose();
         this.fine = new FineMesh(fine.tris, fine.pos.length / 3);
         this.fineTris = fine.tris;
         this.vp.root.add(this.fine.mesh);
@@ -474,7 +498,9 @@ async function parseNamed(bytes: Uint8Array, name: string, format: S.SurfaceForm
   } catch (e) {
     // Keep the core's code (malformed-surface, empty-surface, …); the name says which file.
     const code = (e as { code?: unknown } | null)?.code;
-    throw Object.assign(new Error(`${name}: ${e instanceof Error ? e.message : String(e)}`), { code: typeof code === 'string' ? code : 'bad-surface' });
+    throw Object.assign(new Error(`${name}: ${e instanceof Error ? e.message : String(e)}`), {
+      code: typeof code === 'string' ? code : 'bad-surface',
+    });
   }
 }
 
@@ -501,7 +527,8 @@ async function openFiles(files: File[]): Promise<void> {
     if (gen !== loadGen) return;
     if (problem && surfaces.length && surfaces.length !== problem.keys.length)
       throw new Problem3Error(`${surfaces.length} surface files for ${problem.keys.length} keys: give one per key (or none)`);
-    if (!problem && surfaces.length !== 2) throw new Problem3Error('give a 3D problem file, or two surfaces (key A and key B) to pick a mesh on');
+    if (!problem && surfaces.length !== 2)
+      throw new Problem3Error('give a 3D problem file, or two surfaces (key A and key B) to pick a mesh on');
     const label = (json[0] ?? surf[0])!.name;
     await setLoaded({ id: 'file', label, problem, surfaces, names: surf.map((f) => f.name) });
     if (!problem) setMode('pick');
@@ -544,7 +571,9 @@ async function setLoaded(l: Loaded): Promise<void> {
   fitCamera();
   drawFrame(0);
   metrics();
-  detailNote(l.surfaces.length ? `Fine surfaces: ${l.names.join(', ')}.` : 'No fine surfaces given: the coarse shell patches are shown shaded.');
+  detailNote(
+    l.surfaces.length ? `Fine surfaces: ${l.names.join(', ')}.` : 'No fine surfaces given: the coarse shell patches are shown shaded.',
+  );
   if (mode === 'pick') preparePick();
   if (l.problem) {
     // The worker solves while this thread builds the elevation maps (they need the keys only).
@@ -623,7 +652,15 @@ function onLevel(l: LevelInfo, problem: Problem3): void {
 
 function syncPreviewDebug(): void {
   const p = preview;
-  debug.preview = p && { steps: p.steps, nFrames: p.nFrames, level: p.level, nLevels: p.nLevels, energy: p.energy, cancelled: p.cancelled, fine: debug.preview?.fine ?? false };
+  debug.preview = p && {
+    steps: p.steps,
+    nFrames: p.nFrames,
+    level: p.level,
+    nLevels: p.nLevels,
+    energy: p.energy,
+    cancelled: p.cancelled,
+    fine: debug.preview?.fine ?? false,
+  };
 }
 
 /** Playback and scrub over n frames (redraws). */
@@ -669,9 +706,12 @@ async function solve(): Promise<void> {
     debug.timings.solveRoundTripMs = performance.now() - t0;
     debug.timings.solveWorkerMs = r.workerMs;
     if (r.dim !== 3)
-      throw Object.assign(new Error('this build of the core solved the problem as 2D (its result has no dim 3): rebuild the wasm with the 3D shell solver'), {
-        code: 'no-3d',
-      });
+      throw Object.assign(
+        new Error('this build of the core solved the problem as 2D (its result has no dim 3): rebuild the wasm with the 3D shell solver'),
+        {
+          code: 'no-3d',
+        },
+      );
     const lin = await linear;
     if (gen !== solveGen) return;
     if (lin) debug.timings.linearWorkerMs = lin.workerMs;
@@ -734,7 +774,8 @@ async function solve(): Promise<void> {
 function buildDetail(problem: Problem3, l: Loaded): NonNullable<Loaded['detail']> {
   const none = (note: string) => ({ model: null, tris: null, note });
   const nk = problem.keys.length;
-  if (l.surfaces.length !== nk || l.surfaces.some((x) => !x)) return none('No fine surface for every key: the coarse shell patches are shown shaded.');
+  if (l.surfaces.length !== nk || l.surfaces.some((x) => !x))
+    return none('No fine surface for every key: the coarse shell patches are shown shaded.');
   const n = nNodes(problem) * 3;
   const kp = new Float64Array(nk * n);
   for (let k = 0; k < nk; k++) kp.set(keyFlat(problem, k), k * n);
@@ -819,7 +860,9 @@ function markDemo(id: string | null): void {
 
 demoButtons($('#demos'), DEMOS, (d) => void loadDemo(d));
 
-document.querySelectorAll<HTMLButtonElement>('[data-mode]').forEach((b) => b.addEventListener('click', () => setMode(b.dataset.mode as Mode)));
+document
+  .querySelectorAll<HTMLButtonElement>('[data-mode]')
+  .forEach((b) => b.addEventListener('click', () => setMode(b.dataset.mode as Mode)));
 showDetail.addEventListener('change', () => drawFrame(pb.frame));
 showMesh.addEventListener('change', () => drawFrame(pb.frame));
 solveBtn.addEventListener('click', () => void solve());

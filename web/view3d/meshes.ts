@@ -56,7 +56,7 @@ export class PatchMesh {
         const a = quads[4 * q + e]!;
         const b = quads[4 * q + ((e + 1) % 4)]!;
         const k = a < b ? `${a},${b}` : `${b},${a}`;
-        if (!seen.has(k)) (seen.add(k), pairs.push(a, b));
+        if (!seen.has(k)) seen.add(k), pairs.push(a, b);
       }
     this.edgePairs = Uint32Array.from(pairs);
     this.edgeGeo.setAttribute('position', new THREE.BufferAttribute(new Float32Array(pairs.length * 3), 3));
@@ -70,10 +70,7 @@ export class PatchMesh {
     hidden.renderOrder = 3;
     this.edges.add(hidden);
     this.nodeGeo.setAttribute('position', new THREE.BufferAttribute(new Float32Array(nNodes * 3), 3));
-    this.nodes = new THREE.Points(
-      this.nodeGeo,
-      new THREE.PointsMaterial({ color: EDGE_COLOUR, size: 5, sizeAttenuation: false }),
-    );
+    this.nodes = new THREE.Points(this.nodeGeo, new THREE.PointsMaterial({ color: EDGE_COLOUR, size: 5, sizeAttenuation: false }));
     this.nodes.renderOrder = 3;
     this.group.add(this.surface, this.edges, this.nodes);
   }

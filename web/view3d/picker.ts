@@ -157,7 +157,7 @@ export class Picker {
     this.nodes.forEach((nd, i) => {
       const [x, y] = this.views[side].toClient(new THREE.Vector3(...(side === 0 ? nd.a : nd.b)));
       const d = Math.hypot(x - ev.clientX, y - ev.clientY);
-      if (d < bd) ((bd = d), (best = i));
+      if (d < bd) (bd = d), (best = i);
     });
     return best;
   }
@@ -245,7 +245,10 @@ export class Picker {
         const geo = new THREE.BufferGeometry();
         const a = p instanceof THREE.Vector3 ? p.toArray() : p;
         geo.setAttribute('position', new THREE.Float32BufferAttribute(a, 3));
-        const pt = new THREE.Points(geo, new THREE.PointsMaterial({ color: colour, size, sizeAttenuation: false, depthTest: false, transparent: true }));
+        const pt = new THREE.Points(
+          geo,
+          new THREE.PointsMaterial({ color: colour, size, sizeAttenuation: false, depthTest: false, transparent: true }),
+        );
         pt.renderOrder = 4;
         g.add(pt);
       };

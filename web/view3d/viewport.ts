@@ -73,9 +73,11 @@ export class Viewport {
     const corners: THREE.Vector3[] = [];
     const total = (points ?? []).reduce((n, a) => n + a.length / 3, 0);
     const every = Math.max(1, Math.ceil(total / 4000));
-    for (const a of points ?? []) for (let i = 0; 3 * i + 2 < a.length; i += every) corners.push(new THREE.Vector3(a[3 * i]!, a[3 * i + 1]!, a[3 * i + 2]!));
+    for (const a of points ?? [])
+      for (let i = 0; 3 * i + 2 < a.length; i += every) corners.push(new THREE.Vector3(a[3 * i]!, a[3 * i + 1]!, a[3 * i + 2]!));
     if (corners.length === 0)
-      for (let i = 0; i < 8; i++) corners.push(new THREE.Vector3(i & 1 ? box.max.x : box.min.x, i & 2 ? box.max.y : box.min.y, i & 4 ? box.max.z : box.min.z));
+      for (let i = 0; i < 8; i++)
+        corners.push(new THREE.Vector3(i & 1 ? box.max.x : box.min.x, i & 2 ? box.max.y : box.min.y, i & 4 ? box.max.z : box.min.z));
     for (let it = 0; it < 6; it++) {
       this.camera.position.copy(c).addScaledVector(dir, d);
       this.camera.lookAt(c);

@@ -18,7 +18,9 @@ function create(): void {
 
 function listen(m: Morph): void {
   m.on('progress', (e) => say(`progress: level ${e.detail.level + 1} of ${e.detail.nLevels}, ${e.detail.frames} frames`));
-  m.on('solved', (e) => say(`solved: ${e.detail.path.nFrames} frames, U = ${e.detail.path.energy.toPrecision(4)}, ${Math.round(e.detail.ms)} ms`));
+  m.on('solved', (e) =>
+    say(`solved: ${e.detail.path.nFrames} frames, U = ${e.detail.path.energy.toPrecision(4)}, ${Math.round(e.detail.ms)} ms`),
+  );
   m.on('frame', (e) => say(`frame ${e.detail.frame} of ${e.detail.nFrames - 1}`));
   m.on('error', (e) => say(`error (${e.detail.code}): ${e.detail.message}`));
 }

@@ -522,10 +522,19 @@ class MorphImpl implements Morph {
     this.lastError = info;
     const box = this.dom.error;
     const title = el('strong', '');
-    title.textContent = info.code === 'load-failed' ? 'Could not load the morph' : info.code === 'bad-problem' ? 'Not a problem file' : 'Could not solve the morph';
+    title.textContent =
+      info.code === 'load-failed'
+        ? 'Could not load the morph'
+        : info.code === 'bad-problem'
+          ? 'Not a problem file'
+          : 'Could not solve the morph';
     const msg = el('span', 'am-error-message');
     msg.textContent = info.message;
-    const where = [info.quad !== undefined ? `quad ${info.quad}` : '', info.node !== undefined ? `node ${info.node}` : '', info.key !== undefined ? `key ${info.key}` : '']
+    const where = [
+      info.quad !== undefined ? `quad ${info.quad}` : '',
+      info.node !== undefined ? `node ${info.node}` : '',
+      info.key !== undefined ? `key ${info.key}` : '',
+    ]
       .filter(Boolean)
       .join(', ');
     const code = el('span', 'am-error-code');
@@ -603,7 +612,11 @@ class MorphImpl implements Morph {
     if (o.colour !== before.colour || o.wireframe !== before.wireframe) this.applyStyle();
     if (o.controls !== before.controls) this.updateControls();
     const needSolve =
-      o.method !== before.method || o.init !== before.init || o.steps !== before.steps || o.energy !== before.energy || o.view !== before.view;
+      o.method !== before.method ||
+      o.init !== before.init ||
+      o.steps !== before.steps ||
+      o.energy !== before.energy ||
+      o.view !== before.view;
     if (needSolve && this.current && o.autoSolve) {
       const missing = this.cache.sig !== this.signature() || kindsOf(o.view).some((k) => !this.cache.paths[k]);
       if (missing) void this.solve().catch(() => {});
@@ -664,7 +677,8 @@ class MorphImpl implements Morph {
         const t = el('strong', '');
         t.textContent = KIND_TITLE[p.kind];
         const s = el('span', '');
-        s.textContent = r === this.preview ? 'computing…' : `U = ${fmt(r.energy)} · worst area change ${(100 * r.worstAreaChange).toFixed(1)} %`;
+        s.textContent =
+          r === this.preview ? 'computing…' : `U = ${fmt(r.energy)} · worst area change ${(100 * r.worstAreaChange).toFixed(1)} %`;
         p.label.replaceChildren(t, s);
       }
     }
