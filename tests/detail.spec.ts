@@ -264,9 +264,13 @@ test('SVG import: basic shapes, composed transforms, y flipped; hidden and <defs
   expect(box(r.rings[1]!)).toEqual([2, -2, 4, -1]);
   // Circle at (5, 5) r 1, y scaled by 2: an ellipse around (5, 10) → (5, −10).
   // (Flattened to the importer's chord tolerance, 0.004 in world units, scaled by the transform.)
-  box(r.rings[2]!).forEach((v, i) => expect(Math.abs(v - [4, -12, 6, -8][i]!)).toBeLessThan(0.02));
+  box(r.rings[2]!).forEach((v, i) => {
+    expect(Math.abs(v - [4, -12, 6, -8][i]!)).toBeLessThan(0.02);
+  });
   // Rounded rect 4×2 at (0, −8): y from 8 down to 6 after the flip.
-  box(r.rings[3]!).forEach((v, i) => expect(Math.abs(v - [0, 6, 4, 8][i]!)).toBeLessThan(0.01));
+  box(r.rings[3]!).forEach((v, i) => {
+    expect(Math.abs(v - [0, 6, 4, 8][i]!)).toBeLessThan(0.01);
+  });
   expect(r.warnings.join(' ')).toContain('<line> encloses no area');
   expect(r.viewBox).toEqual({ minX: 0, maxX: 20, minY: 0, maxY: 10 });
 });

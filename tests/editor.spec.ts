@@ -163,7 +163,7 @@ test('point pairs on a blank project: four points, placed again on the target, o
   expect(r.n).toBe(4);
   expect(r.e).toBeNull();
   // Counter-clockwise in world coordinates (y up): screen order 1,2,3,4 was clockwise.
-  expect(r.q).toEqual([[3, 2, 1, 0]].flatMap((q) => q).length === 4 ? r.q : []);
+  expect(r.q).toEqual([3, 2, 1, 0].length === 4 ? r.q : []);
   const area = await page.evaluate(() => {
     const p = window.__morph.problem!;
     const pts = p.quads[0]!.map((n) => p.keys[0]![n]!);

@@ -85,7 +85,10 @@ test('pixels: the colour bands follow the material (first band red, last violet,
           const N = [(1 - xi) * (1 - eta), (1 + xi) * (1 - eta), (1 + xi) * (1 + eta), (1 - xi) * (1 + eta)].map((v) => v / 4);
           let x = 0;
           let y = 0;
-          q.forEach((n, a) => ((x += N[a]! * r.frames[o + 2 * n]!), (y += N[a]! * r.frames[o + 2 * n + 1]!)));
+          q.forEach((n, a) => {
+            x += N[a]! * r.frames[o + 2 * n]!;
+            y += N[a]! * r.frames[o + 2 * n + 1]!;
+          });
           return [x, y];
         };
         // Quad 1 = [1,4,5,2] spans x ∈ [0,1], y ∈ [0,0.5] in key 0; ξ runs along the bar.

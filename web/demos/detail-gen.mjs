@@ -123,7 +123,7 @@ function pathData(points, s, step = 2) {
     const c2 = [p2[0] - (p3[0] - p1[0]) / 6, p2[1] - (p3[1] - p1[1]) / 6];
     d += `C${f3(c1[0])} ${f3(c1[1])} ${f3(c2[0])} ${f3(c2[1])} ${f3(p2[0])} ${f3(p2[1])}`;
   }
-  return d + 'Z';
+  return `${d}Z`;
 }
 
 function svgFile(title, d, points, s, extra = '') {
@@ -276,14 +276,14 @@ for (let j = 0; j < H.length; j++)
   }
 writeFileSync(
   new URL('vase.json', here),
-  JSON.stringify({
+  `${JSON.stringify({
     format: 'actual-morph/problem',
     version: 1,
     quads,
     keys: [disk, vase],
     material: { young: 1, poisson: 0.3 },
     steps: 64,
-  }) + '\n',
+  })}\n`,
 );
 
 // The vase's profile: a smooth curve through the mesh's side nodes plus a rim, a foot

@@ -140,7 +140,9 @@ export class ImageMorph {
         pts[p++] = box.minX + (i * w) / nx;
         pts[p++] = box.minY + (j * h) / ny;
       }
-    rowPts.forEach((rp, r) => pts.set(rp, 2 * (ng + r * nr)));
+    rowPts.forEach((rp, r) => {
+      pts.set(rp, 2 * (ng + r * nr));
+    });
     const kinds = new Uint8Array(np);
     const index = new Uint32Array(np);
     const chunks: { anchors: Anchors; from: number; n: number }[] = [];

@@ -468,7 +468,10 @@ export class Editor {
       const r = M.makeQuad(this.project, this.quadPick, key);
       this.quadPick = [];
       if ('error' in r) this.onMessage(r.error);
-      else return this.commit(r.project);
+      else {
+        this.commit(r.project);
+        return;
+      }
     }
     this.render();
   }

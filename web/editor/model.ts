@@ -70,7 +70,7 @@ export function pointList(nodes: number[]): string {
 export function toProblem(p: Project): Problem | Incomplete {
   if (nNodes(p) === 0) return { message: 'No points yet: click on the source pane to place point 1.' };
   for (let k = 0; k < p.keys.length; k++) {
-    const n = p.keys[k]!.findIndex((v) => v === null);
+    const n = p.keys[k]!.indexOf(null);
     if (n >= 0)
       return { message: `Point ${n + 1} is not placed in key ${keyName(k)} yet: click on that key’s pane to place it.`, node: n, key: k };
   }
@@ -104,13 +104,15 @@ export function isIncomplete(x: Problem | Incomplete): x is Incomplete {
  */
 export function addPoint(p: Project, key: number, pos: Vec2): { project: Project; node: number } {
   const q = clone(p);
-  const missing = q.keys[key]!.findIndex((v) => v === null);
+  const missing = q.keys[key]!.indexOf(null);
   if (missing >= 0) {
     q.keys[key]![missing] = [pos[0], pos[1]];
     return { project: q, node: missing };
   }
   const node = nNodes(q);
-  q.keys.forEach((k, i) => k.push(i === key ? [pos[0], pos[1]] : null));
+  q.keys.forEach((k, i) => {
+    k.push(i === key ? [pos[0], pos[1]] : null);
+  });
   return { project: q, node };
 }
 
@@ -172,7 +174,9 @@ export function deleteNode(p: Project, node: number): Project {
   const q = clone(p);
   const re = (n: number) => (n > node ? n - 1 : n);
   q.quads = q.quads.filter((qq) => !qq.includes(node)).map((qq) => qq.map(re) as Quad);
-  q.keys.forEach((k) => k.splice(node, 1));
+  q.keys.forEach((k) => {
+    k.splice(node, 1);
+  });
   q.pins = q.pins.filter((n) => n !== node).map(re);
   return q;
 }
@@ -181,7 +185,10 @@ export function togglePin(p: Project, node: number): Project {
   const q = clone(p);
   const i = q.pins.indexOf(node);
   if (i >= 0) q.pins.splice(i, 1);
-  else q.pins.push(node), q.pins.sort((a, b) => a - b);
+  else {
+    q.pins.push(node);
+    q.pins.sort((a, b) => a - b);
+  }
   return q;
 }
 

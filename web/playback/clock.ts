@@ -86,8 +86,14 @@ export class Playback {
     if (this.mode === 'loop') {
       if (this.pos >= this.n) this.pos -= this.n * Math.floor(this.pos / this.n);
     } else if (this.mode === 'pingpong') {
-      if (this.pos > last) (this.pos = 2 * last - this.pos), (this.dir = -1);
-      if (this.pos < 0) (this.pos = -this.pos), (this.dir = 1);
+      if (this.pos > last) {
+        this.pos = 2 * last - this.pos;
+        this.dir = -1;
+      }
+      if (this.pos < 0) {
+        this.pos = -this.pos;
+        this.dir = 1;
+      }
       this.pos = Math.max(0, Math.min(last, this.pos));
     } else if (this.pos > last) {
       this.pos = last;

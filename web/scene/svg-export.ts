@@ -98,7 +98,10 @@ export function frameSvg(
     shape(xi, eta, n);
     let x = 0;
     let y = 0;
-    for (let k = 0; k < 4; k++) (x += n[k]! * xy[2 * q[k]!]!), (y += n[k]! * xy[2 * q[k]! + 1]!);
+    for (let k = 0; k < 4; k++) {
+      x += n[k]! * xy[2 * q[k]!]!;
+      y += n[k]! * xy[2 * q[k]! + 1]!;
+    }
     return [x, y];
   };
   for (let e = 0; e < nq; e++) {

@@ -108,7 +108,11 @@ class Body {
     this.geometry.setAttribute('flag', new THREE.BufferAttribute(this.flag, 1));
     const local = new Float32Array(nq * vpq * 2);
     for (let e = 0, p = 0; e < nq; e++)
-      for (let j = 0; j <= SUB; j++) for (let i = 0; i <= SUB; i++) (local[p++] = -1 + (2 * i) / SUB), (local[p++] = -1 + (2 * j) / SUB);
+      for (let j = 0; j <= SUB; j++)
+        for (let i = 0; i <= SUB; i++) {
+          local[p++] = -1 + (2 * i) / SUB;
+          local[p++] = -1 + (2 * j) / SUB;
+        }
     this.geometry.setAttribute('local', new THREE.BufferAttribute(local, 2));
     this.mesh = new THREE.Mesh(this.geometry, material);
     this.mesh.frustumCulled = false;
@@ -336,11 +340,18 @@ export class MorphView {
   }
 
   private clear(): void {
-    for (const b of [this.body, ...this.onion]) if (b) this.scene.remove(b.mesh, b.outline), b.dispose();
+    for (const b of [this.body, ...this.onion])
+      if (b) {
+        this.scene.remove(b.mesh, b.outline);
+        b.dispose();
+      }
     this.onion = [];
     this.onionFor = { r: null, n: 0, colour: '' };
     this.body = null;
-    if (this.wire) this.scene.remove(this.wire), this.wire.geometry.dispose();
+    if (this.wire) {
+      this.scene.remove(this.wire);
+      this.wire.geometry.dispose();
+    }
     this.wire = null;
   }
 

@@ -56,7 +56,10 @@ export class PatchMesh {
         const a = quads[4 * q + e]!;
         const b = quads[4 * q + ((e + 1) % 4)]!;
         const k = a < b ? `${a},${b}` : `${b},${a}`;
-        if (!seen.has(k)) seen.add(k), pairs.push(a, b);
+        if (!seen.has(k)) {
+          seen.add(k);
+          pairs.push(a, b);
+        }
       }
     this.edgePairs = Uint32Array.from(pairs);
     this.edgeGeo.setAttribute('position', new THREE.BufferAttribute(new Float32Array(pairs.length * 3), 3));

@@ -146,7 +146,7 @@ export class Picker {
     const rc = new THREE.Raycaster();
     rc.setFromCamera(v.ndc(ev), v.camera);
     const hit = rc.intersectObject(t, false)[0];
-    if (!hit || !hit.face) return null;
+    if (!hit?.face) return null;
     const n = hit.face.normal.clone().transformDirection(t.matrixWorld);
     return { p: hit.point.clone(), n };
   }
@@ -157,7 +157,10 @@ export class Picker {
     this.nodes.forEach((nd, i) => {
       const [x, y] = this.views[side].toClient(new THREE.Vector3(...(side === 0 ? nd.a : nd.b)));
       const d = Math.hypot(x - ev.clientX, y - ev.clientY);
-      if (d < bd) (bd = d), (best = i);
+      if (d < bd) {
+        bd = d;
+        best = i;
+      }
     });
     return best;
   }
@@ -166,19 +169,28 @@ export class Picker {
     if (!this.hasKeys) return;
     const near = this.pending ? null : this.nearNode(side, ev);
     if (near !== null) {
-      if (this.corners.includes(near)) return this.onChange(`Node ${near + 1} is already a corner of this quad.`, true);
+      if (this.corners.includes(near)) {
+        this.onChange(`Node ${near + 1} is already a corner of this quad.`, true);
+        return;
+      }
       this.addCorner(near);
       return;
     }
     const hit = this.raycast(side, ev);
-    if (!hit) return this.onChange(`That click missed key ${side === 0 ? 'A' : 'B'}’s surface.`, true);
+    if (!hit) {
+      this.onChange(`That click missed key ${side === 0 ? 'A' : 'B'}’s surface.`, true);
+      return;
+    }
     if (side === 0) {
       this.pending = hit;
       this.redraw();
       this.onChange(this.hint());
       return;
     }
-    if (!this.pending) return this.onChange('Click on key A first, then its partner on key B.', true);
+    if (!this.pending) {
+      this.onChange('Click on key A first, then its partner on key B.', true);
+      return;
+    }
     const a = this.pending;
     this.pending = null;
     this.nodes.push({ a: a.p.toArray() as Vec3, b: hit.p.toArray() as Vec3, n: a.n.normalize().toArray() as Vec3 });
@@ -196,7 +208,8 @@ export class Picker {
     this.corners = [];
     if (!q) {
       this.redraw();
-      return this.onChange('Those four points do not make a quad (three lie on a line?); pick them again.', true);
+      this.onChange('Those four points do not make a quad (three lie on a line?); pick them again.', true);
+      return;
     }
     this.quads.push(q);
     this.redraw();
@@ -252,7 +265,9 @@ export class Picker {
         pt.renderOrder = 4;
         g.add(pt);
       };
-      pts.forEach((p, i) => dot(p, this.corners.includes(i) ? 0xf0a202 : 0x16191f, this.corners.includes(i) ? 13 : 10));
+      pts.forEach((p, i) => {
+        dot(p, this.corners.includes(i) ? 0xf0a202 : 0x16191f, this.corners.includes(i) ? 13 : 10);
+      });
       if (this.pending && side === 0) dot(this.pending.p, 0xe0452b, 13);
       v.request();
     });

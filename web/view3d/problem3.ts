@@ -110,6 +110,8 @@ export function toProblemText(p: Problem3, steps?: number): { text: string; opti
 export function keyFlat(p: Problem3, k: number): Float64Array {
   const key = p.keys[k]!;
   const out = new Float64Array(key.length * 3);
-  key.forEach((v, i) => out.set(v, 3 * i));
+  key.forEach((v, i) => {
+    out.set(v, 3 * i);
+  });
   return out;
 }

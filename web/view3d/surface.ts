@@ -51,7 +51,10 @@ export function buildDetail(
 ): SurfaceDetail {
   let nv = 0;
   let nt = 0;
-  for (const s of surfaces) (nv += s.positions.length), (nt += s.triangles.length);
+  for (const s of surfaces) {
+    nv += s.positions.length;
+    nt += s.triangles.length;
+  }
   const pos = new Float64Array(nv);
   const tri = new Uint32Array(nt);
   const vc = new Uint32Array(surfaces.length);
