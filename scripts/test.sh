@@ -87,6 +87,7 @@ if ! check setup bash scripts/setup.sh; then
 fi
 
 check fmt cargo fmt --all --check
+check biome biome ci --colors=off --error-on-warnings .
 check clippy cargo clippy --all-targets -- -D warnings
 check doc env RUSTDOCFLAGS=-Dwarnings cargo doc -p morph-core --no-deps
 tests cargo-test cargo_counts cargo test --profile fasttest
