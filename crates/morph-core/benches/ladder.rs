@@ -7,8 +7,8 @@
 //! the larger and twisting meshes of `../shared/cases/scale/` when that folder is there.
 //! `cargo bench -- --quick` runs one repetition of everything.
 
-use morph_core::path::{solve, Solution, SolveOptions};
 use morph_core::solve::Method;
+use morph_core::solve::{solve, Solution, SolveOptions};
 use morph_core::Problem;
 use std::time::Instant;
 

@@ -1,5 +1,5 @@
 //! Print every Newton iteration of a solve: `cargo run --release --example trace -- PROBLEM.json [STEPS]`.
-use morph_core::path::{solve, SolveOptions};
+use morph_core::solve::{solve, SolveOptions};
 use morph_core::Problem;
 
 fn main() {

@@ -9,12 +9,14 @@
 //! is least; Kₑ is the bilinear quad's plane-stress stiffness on the *previous*
 //! configuration (updated reference), so rigid rotations are nearly free.
 //!
-//! Modules follow the paper: [`material`] (E, ν → D), [`element`] (Eq. 9, Gauss
-//! quadrature, Kₑ and its derivatives), [`energy`] (Eq. 8 with exact gradient and sparse
-//! Hessian), [`solve`] (Newton, L-BFGS, gradient descent), [`path`] (the §3.3 ladder, keys,
-//! pins, gauge), [`baseline`] (linear blend, ARAP), [`metrics`], [`problem`] (the JSON
-//! problem file), [`output`] (the JSON path file) and [`detail`] (§2.2, §3.4: elevation
-//! maps over the mesh boundary and point-to-point correspondence).
+//! Modules follow the paper: [`material`] (E, ν → D), [`quad`] (the reference square:
+//! Eq. 9's shape functions and the Gauss points), [`element`] (the plane quad's Kₑ and
+//! its derivatives), [`energy`] (Eq. 8 with exact gradient and sparse Hessian), [`path`]
+//! (frames, their interpolation in time, the gauge), [`baseline`] (linear blend, ARAP),
+//! [`solve`] (Newton, L-BFGS, gradient descent, and the §3.3 ladder that drives them),
+//! [`metrics`], [`problem`] (the JSON problem file), [`output`] (the JSON path file) and
+//! [`detail`] (§2.2, §3.4: elevation maps over the mesh boundary and point-to-point
+//! correspondence).
 //!
 //! 3D (§4.3–4.4): [`shell`] is the paper's 8-node surface element (Eq. 10–11), selected
 //! by [`element::ElementKind`] on the mesh, with which every module above works
@@ -27,6 +29,7 @@
 //! holds all frames back to back.
 
 pub mod baseline;
+pub mod clock;
 pub mod detail;
 pub mod element;
 pub mod energy;
@@ -37,6 +40,7 @@ pub mod metrics;
 pub mod output;
 pub mod path;
 pub mod problem;
+pub mod quad;
 pub mod shell;
 pub mod solve;
 pub mod surface;

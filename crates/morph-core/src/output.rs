@@ -20,10 +20,11 @@ use serde::ser::{SerializeSeq, Serializer};
 use serde::{Deserialize, Serialize};
 
 use crate::error::MorphError;
-use crate::path::{Path, Solution};
+use crate::path::Path;
 use crate::problem::{
     capped_seq, check_header, json_error, Nodes, NodesSer, MAX_FRAMES_TIMES_NODES, MAX_KEYS, MAX_STEPS,
 };
+use crate::solve::Solution;
 
 /// The `format` value of a path file.
 pub const PATH_FORMAT: &str = "actual-morph/path";

@@ -6,8 +6,9 @@
 mod common;
 
 use morph_core::energy::{FreeMap, HessianPattern};
-use morph_core::path::{fixed_coordinates, solve, work_estimate, SolveOptions};
+use morph_core::path::fixed_coordinates;
 use morph_core::solve::budget::{factor_entries, MAX_FACTOR_BYTES};
+use morph_core::solve::{solve, work_estimate, SolveOptions};
 use morph_core::{Material, MorphError, Problem};
 use std::path::PathBuf;
 

@@ -1,7 +1,7 @@
 //! The optimum of every reference case matches the independent solver's energies.
 #![cfg(not(target_arch = "wasm32"))]
 
-use morph_core::path::{solve, SolveOptions};
+use morph_core::solve::{solve, SolveOptions};
 use morph_core::Problem;
 
 mod common;

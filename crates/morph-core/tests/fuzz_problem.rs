@@ -336,7 +336,7 @@ proptest! {
     /// failure is a named error, never `cancelled` (nobody cancels here).
     #[test]
     fn accepted_edits_solve_without_false_success(edits in proptest::collection::vec(edit(), 1..4)) {
-        use morph_core::path::{solve, SolveOptions};
+        use morph_core::solve::{solve, SolveOptions};
         let r = apply(&edits);
         if let Ok(p) = Problem::new(r.quads, r.keys, r.material, r.steps, r.pins) {
             let opts = SolveOptions { steps: Some(4), ..SolveOptions::default() };

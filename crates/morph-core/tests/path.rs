@@ -6,11 +6,11 @@ mod common;
 use common::load_case;
 use morph_core::energy::StepEnergy;
 use morph_core::metrics;
-use morph_core::path::{baseline, ladder, solve, SolveOptions};
+use morph_core::solve::{baseline, ladder, solve, SolveOptions};
 use morph_core::solve::{Init, Method, StopReason};
 use morph_core::{MorphError, Problem};
 
-fn solve_with(p: &Problem, method: Method, init: Init, steps: usize) -> morph_core::path::Solution {
+fn solve_with(p: &Problem, method: Method, init: Init, steps: usize) -> morph_core::solve::Solution {
     let opts = SolveOptions { method, init, steps: Some(steps), ..Default::default() };
     solve(p, &opts, &mut |_| true).unwrap()
 }
@@ -45,7 +45,7 @@ fn newton_lbfgs_and_gradient_agree() {
         assert!(g.energy >= n.energy * (1.0 - 1e-12));
     }
     // The first-order methods need far more iterations: that is the point.
-    let its = |s: &morph_core::path::Solution| s.report.levels.iter().map(|l| l.iterations).sum::<usize>();
+    let its = |s: &morph_core::solve::Solution| s.report.levels.iter().map(|l| l.iterations).sum::<usize>();
     assert!(its(&l) > its(&n));
 }
 
@@ -301,7 +301,7 @@ fn rigid_motions_converge_in_a_few_iterations_with_every_frame() {
         for step in [StepEnergy::Paper, StepEnergy::Symmetric] {
             let opts = SolveOptions { steps: Some(steps), energy: Some(step), ..Default::default() };
             let s = solve(&p, &opts, &mut |_| true).unwrap();
-            let scale = morph_core::path::MorphScale::of(&p).energy.max(p.material.young);
+            let scale = morph_core::solve::MorphScale::of(&p).energy.max(p.material.young);
             assert!(s.report.converged, "{name} {step:?}: {:?}", s.report);
             assert_eq!(s.path.n_frames, steps + 1, "{name} {step:?}");
             assert_eq!(s.report.init, Init::Linear, "{name} {step:?}: no fallback needed: {:?}", s.report.notes);

@@ -11,8 +11,9 @@ use morph_core::error::MorphError;
 use morph_core::material::Material;
 use morph_core::mesh::Mesh;
 use morph_core::output::{parse_path_json, path_json};
-use morph_core::path::{Path, Solution};
+use morph_core::path::Path;
 use morph_core::problem::{self, validate_config, Problem};
+use morph_core::solve::Solution;
 use morph_core::solve::{Init, LevelReport, Method, SolveReport, StopReason};
 use serde_json::{json, Value};
 

@@ -5,8 +5,9 @@
 
 use morph_core::element::ElementKind;
 use morph_core::energy::{energy_gradient, path_energy, FreeMap, Functional, HessianPattern, StepEnergy};
-use morph_core::path::{fixed_coordinates, linear_path, solve, SolveOptions};
+use morph_core::path::{fixed_coordinates, linear_path};
 use morph_core::shell::element::{min_gauss_det, step_energy, step_energy_derivatives, step_energy_gradient, volume};
+use morph_core::solve::{solve, SolveOptions};
 use morph_core::{Material, Mesh, MorphError, Problem};
 use proptest::prelude::*;
 

@@ -7,7 +7,7 @@ mod common;
 use common::load_case;
 use morph_core::energy::StepEnergy;
 use morph_core::metrics;
-use morph_core::path::{solve, Solution, SolveOptions};
+use morph_core::solve::{solve, Solution, SolveOptions};
 
 fn solve_swirl(name: &str, steps: usize, energy: StepEnergy) -> Solution {
     let p = load_case(&format!("scale/{name}"));

@@ -11,8 +11,8 @@
 
 use morph_core::metrics;
 use morph_core::output::{parse_path_json, path_json};
-use morph_core::path::{baseline, solve, SolveOptions};
 use morph_core::solve::Init;
+use morph_core::solve::{baseline, solve, SolveOptions};
 use morph_core::Problem;
 use std::process::ExitCode;
 

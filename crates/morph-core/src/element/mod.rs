@@ -16,6 +16,8 @@
 pub mod density;
 pub mod kernel;
 
+pub use crate::quad::{shape_derivatives, shape_functions, GAUSS_ABSCISSA, GAUSS_POINTS, NODES};
+
 /// The element a mesh is made of: the plane-stress quad of this module (2D, two
 /// coordinates per node) or the paper's shell of [`crate::shell`] (3D, a mid-surface
 /// position and a director per node). Kernels below dispatch on it over slices.
@@ -113,32 +115,6 @@ pub fn area_of(kind: ElementKind, x: &[f64]) -> f64 {
         ElementKind::Plane => x.try_into().map(area).unwrap_or(f64::NAN),
         ElementKind::Shell => crate::shell::element::mid_surface_area(x),
     }
-}
-
-/// 1/√3: the 2×2 Gauss abscissa (weights are 1).
-pub const GAUSS_ABSCISSA: f64 = 0.577_350_269_189_625_8;
-
-/// Reference coordinates of the four nodes.
-pub const NODES: [[f64; 2]; 4] = [[-1.0, -1.0], [1.0, -1.0], [1.0, 1.0], [-1.0, 1.0]];
-
-/// The four 2×2 Gauss points.
-pub const GAUSS_POINTS: [[f64; 2]; 4] = [
-    [-GAUSS_ABSCISSA, -GAUSS_ABSCISSA],
-    [GAUSS_ABSCISSA, -GAUSS_ABSCISSA],
-    [GAUSS_ABSCISSA, GAUSS_ABSCISSA],
-    [-GAUSS_ABSCISSA, GAUSS_ABSCISSA],
-];
-
-/// Shape functions Nₐ(ξ, η) = ¼(1 + ξₐξ)(1 + ηₐη) (Eq. 9).
-#[inline]
-pub fn shape_functions(xi: f64, eta: f64) -> [f64; 4] {
-    NODES.map(|[a, b]| 0.25 * (1.0 + a * xi) * (1.0 + b * eta))
-}
-
-/// ∂Nₐ/∂ξ and ∂Nₐ/∂η: row a of G.
-#[inline]
-pub fn shape_derivatives(xi: f64, eta: f64) -> [[f64; 2]; 4] {
-    NODES.map(|[a, b]| [0.25 * a * (1.0 + b * eta), 0.25 * b * (1.0 + a * xi)])
 }
 
 /// Map (ξ, η) to a point: Σ Nₐ(ξ, η) Xₐ.

@@ -1,7 +1,7 @@
 //! The shell element's kernels: free functions over one element's 24 coordinates,
 //! node-major (`x[6a..6a+3]` the mid-surface position of local node a, `x[6a+3..6a+6]`
 //! its director), local nodes counter-clockwise at (ξ, η) = (−1,−1), (1,−1), (1,1), (−1,1)
-//! as in [`crate::element`].
+//! as in [`crate::quad`].
 //!
 //! Eq. 10–11 (after Parisch 1995): the brick's trilinear N̄ᵢ recombine into
 //! Nᵢ = N̄ᵢ − N̄ᵢ₊₄ = ζ Nₐ(ξ, η) on the director and Nᵢ₊₄ = N̄ᵢ + N̄ᵢ₊₄ = Nₐ(ξ, η) on the
@@ -23,7 +23,7 @@
 //! ∂K/∂X through J.
 
 use super::dual::{Dual, Scalar};
-use crate::element::{shape_derivatives, shape_functions, GAUSS_ABSCISSA};
+use crate::quad::{shape_derivatives, shape_functions, GAUSS_ABSCISSA, GAUSS_POINTS};
 
 /// Coordinates per node: position (3) and director (3).
 pub const NODE_DOFS: usize = 6;
@@ -115,7 +115,7 @@ pub fn volume(x: &[f64]) -> f64 {
 
 /// Mid-surface area ∫ |x_ξ × x_η| dξ dη (2×2 Gauss).
 pub fn mid_surface_area(x: &[f64]) -> f64 {
-    crate::element::GAUSS_POINTS
+    GAUSS_POINTS
         .iter()
         .map(|&[xi, eta]| {
             let g = shape_derivatives(xi, eta);

@@ -2,7 +2,7 @@
 //! starts, so that a problem too large for the machine is refused with its estimate
 //! (`WorkTooLarge`) instead of running for minutes and then failing to allocate.
 //!
-//! The estimate ([`crate::path::work_estimate`]): when even twice the banded bound
+//! The estimate ([`crate::solve::work_estimate`]): when even twice the banded bound
 //! (unknowns × 2 × unknowns per frame, the fill of a frame-by-frame ordering; AMD can
 //! exceed it a little on thin meshes: 6.33e5 vs 6.17e5 on the 24-quad bar at 64 steps)
 //! is under the limit, nothing more is done. Otherwise faer's symbolic analysis (the AMD ordering Newton uses)

@@ -1,7 +1,11 @@
 //! Solvers for the path energy: exact Newton (default), and the paper's L-BFGS and
-//! gradient descent, all minimising the same [`crate::energy`] functional.
+//! gradient descent, all minimising the same [`crate::energy`] functional, driven level by
+//! level by the §3.3 [`ladder`](mod@ladder).
 
 use serde::Serialize;
+
+pub use ladder::{baseline, ladder, resting_nodes, solve, work_estimate, Progress, Solution, SolveOptions};
+pub use scale::{MorphScale, Units};
 
 /// Which optimiser minimises the path energy.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
@@ -120,10 +124,12 @@ pub struct SolveReport {
 
 pub mod budget;
 pub mod gradient;
+pub mod ladder;
 pub mod lbfgs;
 pub mod newton;
 pub mod objective;
 pub mod ordering;
+pub mod scale;
 
 /// What an optimiser reports after each iteration (for progress and cancellation).
 #[derive(Clone, Copy, Debug)]

@@ -13,7 +13,7 @@ pub struct Objective<'a> {
     pub coords: Vec<f64>,
     /// U at or below which the unknowns are optimal to within round-off, a stop test for
     /// every method: U ≥ 0 always, so U itself bounds the gap to the optimum. Set from
-    /// the problem's energy scale (see [`crate::path::MorphScale`]) for rigid motions,
+    /// the problem's energy scale (see [`crate::solve::MorphScale`]) for rigid motions,
     /// whose U = 0 optimum leaves Newton's decrement test nothing relative to test.
     pub zero_energy: f64,
     /// ‖∇U‖ at or below which the unknowns are stationary (no first-order decrease is

@@ -1,8 +1,8 @@
 //! The sample grid over all shell patches: (k+1)×(k+1) samples per quad in (ξ, η), with
 //! the samples on shared edges and corners merged into one vertex, and its triangles.
 
-use crate::element::shape_functions;
 use crate::error::MorphError;
+use crate::quad::shape_functions;
 use std::collections::HashMap;
 
 /// Sample grid of a quad surface mesh at resolution k (see the [module docs](super)).
