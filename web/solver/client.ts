@@ -7,37 +7,29 @@
 // - A worker that crashes (error event) or stays silent for `hangMs` while a request is
 //   pending is restarted; the requests in flight reject with `worker-crashed`/`worker-hung`.
 // - Replies to ids that are no longer pending are dropped.
+import { SolverError, coreError } from '../session/errors';
 import type { Problem, SolveOptions } from './problem';
-import type { ErrorWhere, LevelInfo, ProblemText, PathResult, ProgressInfo, Request, Response, SolveRequest } from './protocol';
+import type { LevelInfo, PathResult, ProgressInfo, Request, Response, SolveInput, SolveRequest } from './protocol';
+
+export { SolverError, isSolverError } from '../session/errors';
 
 export interface VersionInfo {
   version: string;
   scope: string;
 }
 
-/** A rejection from the solver: the core's message and code, and where the mesh is wrong. */
-export class SolverError extends Error implements ErrorWhere {
-  readonly code: string;
-  quad?: number;
-  node?: number;
-  key?: number;
-  constructor(message: string, code: string, where: ErrorWhere = {}) {
-    super(message);
-    this.name = 'SolverError';
-    this.code = code;
-    if (where.quad !== undefined) this.quad = where.quad;
-    if (where.node !== undefined) this.node = where.node;
-    if (where.key !== undefined) this.key = where.key;
-  }
+/** What a solve may ask for besides its input. */
+export interface RunOptions {
+  onProgress?: (p: ProgressInfo) => void;
+  /** Each ladder level's path, before the result (asks the worker for previews). */
+  onLevel?: (l: LevelInfo) => void;
+  /** A warm start (see `SolveRequest.start`); a copy is transferred, the caller's array stays usable. */
+  start?: Float64Array;
 }
 
-export function isSolverError(e: unknown, code?: string): e is SolverError {
-  return e instanceof SolverError && (code === undefined || e.code === code);
-}
-
-function toResult(r: Extract<Response, { type: 'result' }>): PathResult {
-  const { type: _type, id: _id, ...result } = r;
-  return result;
+function toResult(r: Extract<Response, { type: 'result' }>, worker: number): PathResult {
+  const { type: _type, id, ...result } = r;
+  return { ...result, ref: { worker, id } };
 }
 
 type Pending = {
@@ -86,61 +78,59 @@ export class SolverClient {
     return { version: r.version, scope: r.scope };
   }
 
-  /** Check a problem without solving; rejects with the core's error. */
-  async validate(problem: Problem, options: SolveOptions): Promise<void> {
-    await this.request({ type: 'validate', id: this.nextId++, problem, options });
-  }
-
   /**
-   * Solve (supersedes any solve in flight). `start`, if given, is a warm start (see
-   * `SolveRequest.start`); a copy of it is transferred to the worker, so the caller's array
-   * stays usable (e.g. the frames of the path on screen).
+   * Solve `input` (2D, 3D or a file's text); supersedes any solve in flight. `onLevel`
+   * receives each ladder level's path as soon as it is found (the arrays are the
+   * caller's), before the result.
    */
-  async solve(problem: Problem, options: SolveOptions, onProgress?: (p: ProgressInfo) => void, start?: Float64Array): Promise<PathResult> {
+  async run(input: SolveInput, opts: RunOptions = {}): Promise<PathResult> {
     if (this.solveId !== null) this.abortSolve('superseded', 'a newer solve replaced this one');
     const id = this.nextId++;
     this.solveId = id;
     try {
-      const req: SolveRequest = { type: 'solve', id, problem, options };
-      if (start) req.start = start;
-      const r = await this.request(req, onProgress);
+      const req: SolveRequest = { type: 'solve', id, input };
+      if (opts.start) req.start = opts.start;
+      if (opts.onLevel) req.previews = true;
+      const r = await this.request(req, opts.onProgress, opts.onLevel);
       if (r.type !== 'result') throw new Error(`unexpected reply ${r.type}`);
-      return toResult(r);
+      return toResult(r, this.starts);
     } finally {
       if (this.solveId === id) this.solveId = null;
     }
   }
 
+  /** A baseline path (linear blend, or ARAP in 2D) of `input`; waits behind a solve in flight. */
+  async baselineOf(input: SolveInput, which: 'linear' | 'arap'): Promise<PathResult> {
+    const r = await this.request({ type: 'baseline', id: this.nextId++, input, which });
+    if (r.type !== 'result') throw new Error(`unexpected reply ${r.type}`);
+    return toResult(r, this.starts);
+  }
+
   /**
-   * Solve a problem file's text (the 3D page's problems); supersedes and cancels like
-   * `solve`. `onLevel` receives each ladder level's path as soon as it is found (the
-   * arrays are the caller's), before the result.
+   * The path file (`actual-morph/path`) of a result of this client, made on request by
+   * the worker that holds it; rejects with `export-unavailable` when that worker was
+   * restarted since or has let the result go (solve again, see `MorphSession.exportPath`).
    */
-  async solveText(problem: ProblemText, onProgress?: (p: ProgressInfo) => void, onLevel?: (l: LevelInfo) => void): Promise<PathResult> {
-    if (this.solveId !== null) this.abortSolve('superseded', 'a newer solve replaced this one');
-    const id = this.nextId++;
-    this.solveId = id;
-    try {
-      const r = await this.request({ type: 'solveText', id, problem }, onProgress, onLevel);
-      if (r.type !== 'result') throw new Error(`unexpected reply ${r.type}`);
-      return toResult(r);
-    } finally {
-      if (this.solveId === id) this.solveId = null;
-    }
+  async exportPath(result: PathResult): Promise<string> {
+    if (result.pathJson) return result.pathJson;
+    if (!result.ref || result.ref.worker !== this.starts)
+      throw new SolverError('the solver was restarted since this path was solved: solve it again to export it', 'export-unavailable');
+    const r = await this.request({ type: 'export', id: this.nextId++, of: result.ref.id });
+    if (r.type !== 'path') throw new Error(`unexpected reply ${r.type}`);
+    return r.json;
   }
 
-  /** `baseline` for a problem file's text. */
-  async baselineText(problem: ProblemText, which: 'linear' | 'arap'): Promise<PathResult> {
-    const r = await this.request({ type: 'baselineText', id: this.nextId++, problem, which });
-    if (r.type !== 'result') throw new Error(`unexpected reply ${r.type}`);
-    return toResult(r);
+  /** 2D `run` with the older signature (the widget's, until it adopts MorphSession). */
+  solve(problem: Problem, options: SolveOptions, onProgress?: (p: ProgressInfo) => void, start?: Float64Array): Promise<PathResult> {
+    const opts: RunOptions = {};
+    if (onProgress) opts.onProgress = onProgress;
+    if (start) opts.start = start;
+    return this.run({ kind: 'plane', problem, options }, opts);
   }
 
-  /** A baseline path (linear blend or ARAP), same outputs as `solve`. */
-  async baseline(problem: Problem, options: SolveOptions, which: 'linear' | 'arap'): Promise<PathResult> {
-    const r = await this.request({ type: 'baseline', id: this.nextId++, problem, options, which });
-    if (r.type !== 'result') throw new Error(`unexpected reply ${r.type}`);
-    return toResult(r);
+  /** 2D `baselineOf` with the older signature (the widget's). */
+  baseline(problem: Problem, options: SolveOptions, which: 'linear' | 'arap'): Promise<PathResult> {
+    return this.baselineOf({ kind: 'plane', problem, options }, which);
   }
 
   /**
@@ -246,7 +236,7 @@ export class SolverClient {
   private onMessage(msg: Response): void {
     if (msg.id === null) {
       // A failure not tied to a request: everything in flight has failed.
-      this.failAll(new SolverError(msg.type === 'error' ? msg.message : 'reply without id', 'internal'));
+      this.failAll(msg.type === 'error' ? coreError(msg) : new SolverError('reply without id', 'internal'));
       return;
     }
     const p = this.pending.get(msg.id);
@@ -262,11 +252,7 @@ export class SolverClient {
     }
     this.pending.delete(msg.id);
     if (msg.type === 'error') {
-      const where: ErrorWhere = {};
-      if (msg.quad !== undefined) where.quad = msg.quad;
-      if (msg.node !== undefined) where.node = msg.node;
-      if (msg.key !== undefined) where.key = msg.key;
-      p.reject(new SolverError(msg.message, msg.code, where));
+      p.reject(coreError(msg));
       // A trap inside the wasm (not a named core error) may leave its state broken.
       if (msg.code === 'internal') this.restart('internal', [...this.pending.values()]);
     } else p.resolve(msg);

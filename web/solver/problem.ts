@@ -1,6 +1,7 @@
 // The problem file (`actual-morph/problem`, version 1) as the page holds it, and its
 // flattening into the typed arrays the wasm core takes. Parsing here is structural only;
 // the core is the judge of geometry (orientation, degeneracy, …).
+import type * as G from './generated';
 
 export type Vec2 = [number, number];
 export type Quad = [number, number, number, number];
@@ -26,10 +27,11 @@ export interface Problem {
  * `paper`: Eq. 8, uᵀKₑ(Xⁱ⁻¹)u. `symmetric`: ½[uᵀKₑ(Xⁱ⁻¹)u + uᵀKₑ(Xⁱ)u], beyond the paper:
  * no snap at the end of a twist.
  */
-export type StepEnergy = 'paper' | 'symmetric';
+export type StepEnergy = G.StepEnergy;
 
-export type Method = 'newton' | 'lbfgs' | 'gradient';
-export type Init = 'linear' | 'arap';
+export type Method = G.Method;
+/** The start of a solve the caller picks (`given` is a warm start's, see `SolveRequest.start`). */
+export type Init = Exclude<G.Init, 'given'>;
 
 /** Solver choices that are not part of the problem file. */
 export interface SolveOptions {
@@ -136,6 +138,19 @@ export function flatten(p: Problem, opts: SolveOptions): FlatProblem {
     energy: opts.energy ?? p.energy ?? 'paper',
   });
   return { quads, keys, nKeys: p.keys.length, optionsJson };
+}
+
+/** The problem file's text and the options JSON of the core's `solveProblem`/`baselineProblem`. */
+export function problemText(p: Problem, opts: SolveOptions): { text: string; optionsJson: string } {
+  return {
+    text: JSON.stringify(problemToJson(p)),
+    optionsJson: JSON.stringify({
+      steps: opts.steps ?? p.steps,
+      method: opts.method,
+      init: opts.init,
+      energy: opts.energy ?? p.energy ?? 'paper',
+    }),
+  };
 }
 
 export function cloneProblem(p: Problem): Problem {

@@ -1,35 +1,48 @@
-// The solver worker: owns the wasm module. Runs as a module worker.
-import init, * as core from '../pkg/morph_core.js';
-import wasmUrl from '../pkg/morph_core_bg.wasm?url';
-import { flatten } from './problem';
-import type { PathResult, Request, Response, SolveReport } from './protocol';
+// The solver worker: owns the wasm module (loaded through web/session/wasm.ts). Runs as a
+// module worker. One solve request for 2D and 3D: a ladder solve goes through the core's
+// `solveProblem` (with level previews when asked), a warm start through `solveFrom`. The
+// last few results stay in the worker so that their path file is made on request only.
+import type * as Core from '../pkg/morph_core.js';
+import { coreError } from '../session/errors';
+import { loadCore } from '../session/wasm';
+import { flatten, problemText } from './problem';
+import type { PathResult, Request, Response, SolveInput, SolveReport } from './protocol';
+import { problem3ToJson, toProblemText, type Problem3 } from '../view3d/problem3';
 
 const ctx = self as unknown as DedicatedWorkerGlobalScope;
 
 // Start loading at once, but register onmessage synchronously so no message is lost.
-const ready: Promise<unknown> = init({ module_or_path: wasmUrl });
+const ready = loadCore();
+let core: typeof Core;
 
 /** Minimum time between two progress messages (a level change is always sent). */
 const PROGRESS_MS = 50;
+/** Results kept for `export` (their wasm memory is freed when they drop out). */
+const KEEP_RESULTS = 4;
+const kept = new Map<number, Core.MorphResult>();
 
 function post(msg: Response, transfer: Transferable[] = []): void {
   ctx.postMessage(msg, transfer);
 }
 
 function errorReply(id: number | null, e: unknown, where?: string): Response {
-  const o = (typeof e === 'object' && e !== null ? e : {}) as Record<string, unknown>;
-  const msg: Response = {
-    type: 'error',
-    id,
-    message: e instanceof Error ? e.message : String(e),
-    code: typeof o.code === 'string' ? o.code : 'internal',
-  };
+  const err = coreError(e);
+  const msg: Response = { type: 'error', id, message: err.message, code: err.code as Extract<Response, { type: 'error' }>['code'] };
   if (where) msg.where = where;
-  for (const k of ['quad', 'node', 'key'] as const) if (typeof o[k] === 'number') msg[k] = o[k] as number;
+  for (const k of ['quad', 'node', 'key', 'position'] as const) if (err[k] !== undefined) msg[k] = err[k];
   return msg;
 }
 
-function collect(r: core.MorphResult, kind: PathResult['kind'], workerMs: number): PathResult {
+function keep(id: number, r: Core.MorphResult): void {
+  kept.set(id, r);
+  for (const [old, o] of kept) {
+    if (kept.size <= KEEP_RESULTS) break;
+    kept.delete(old);
+    o.free();
+  }
+}
+
+function collect(id: number, r: Core.MorphResult, kind: PathResult['kind'], workerMs: number): PathResult {
   try {
     return {
       kind,
@@ -38,7 +51,8 @@ function collect(r: core.MorphResult, kind: PathResult['kind'], workerMs: number
       nQuads: r.nQuads,
       frames: r.frames(),
       // A shell (3D) path: positions in `frames`, the directors beside them.
-      ...(r.dim === 3 ? { dim: 3, directors: r.directors() } : {}),
+      ...(r.dim === 3 ? { directors: r.directors() } : {}),
+      dim: r.dim,
       stepEnergy: r.stepEnergy(),
       areaChange: r.areaChange(),
       inverted: r.inverted(),
@@ -47,11 +61,10 @@ function collect(r: core.MorphResult, kind: PathResult['kind'], workerMs: number
       worstAreaChange: r.worstAreaChange,
       minAreaRatio: r.minAreaRatio(),
       report: JSON.parse(r.report()) as SolveReport,
-      pathJson: r.pathJson(),
       workerMs,
     };
   } finally {
-    r.free();
+    keep(id, r);
   }
 }
 
@@ -101,44 +114,79 @@ function levelPoster(id: number) {
   };
 }
 
+/** The input as a problem file's text and options JSON. */
+function textOf(input: SolveInput): { text: string; optionsJson: string } {
+  switch (input.kind) {
+    case 'plane':
+      return problemText(input.problem, input.options);
+    case 'shell':
+      return toProblemText(input.problem, input.options);
+    case 'text':
+      return { text: input.text, optionsJson: input.optionsJson };
+  }
+}
+
+/**
+ * A shell problem as the arrays of `solveFrom`: six values per node and key (position,
+ * director). Keys without directors in the file take them from the start's key frames
+ * (the core's default directors, which a path of the same problem carries).
+ */
+function shellArrays(p: Problem3, steps: number, start: Float64Array) {
+  const n = p.keys[0]!.length;
+  const nk = p.keys.length;
+  const keys = new Float64Array(nk * n * 6);
+  for (let k = 0; k < nk; k++)
+    for (let i = 0; i < n; i++) {
+      const o = (k * n + i) * 6;
+      keys.set(p.keys[k]![i]!, o);
+      const d = p.directors?.[k]?.[i];
+      if (d) keys.set(d, o + 3);
+      else keys.set(start.subarray((k * steps * n + i) * 6 + 3, (k * steps * n + i) * 6 + 6), o + 3);
+    }
+  const quads = Uint32Array.from(p.quads.flat());
+  const json = problem3ToJson(p) as { material: { young: number; poisson: number }; pins: number[] };
+  const optionsJson = JSON.stringify({ dim: 3, young: json.material.young, poisson: json.material.poisson, steps, pins: json.pins });
+  return { quads, keys, nKeys: nk, optionsJson };
+}
+
+function solve(req: Extract<Request, { type: 'solve' }>): Core.MorphResult {
+  const progress = throttledProgress(req.id);
+  const { input, start } = req;
+  if (start && input.kind === 'plane') {
+    const f = flatten(input.problem, input.options);
+    return core.solveFrom(f.quads, f.keys, f.nKeys, f.optionsJson, start, progress);
+  }
+  if (start && input.kind === 'shell') {
+    const f = shellArrays(input.problem, input.options.steps ?? input.problem.steps, start);
+    return core.solveFrom(f.quads, f.keys, f.nKeys, f.optionsJson, start, progress);
+  }
+  if (start) throw Object.assign(new Error('a warm start needs a plane or shell problem, not a file text'), { code: 'bad-option' });
+  const t = textOf(input);
+  return core.solveProblem(t.text, t.optionsJson, progress, req.previews ? levelPoster(req.id) : null);
+}
+
 function handle(req: Request): void {
   switch (req.type) {
     case 'version':
       post({ type: 'version', id: req.id, version: core.version(), scope: ctx.constructor.name });
       return;
-    case 'validate': {
-      const f = flatten(req.problem, req.options);
-      core.validate(f.quads, f.keys, f.nKeys, f.optionsJson);
-      post({ type: 'valid', id: req.id });
-      return;
-    }
     case 'solve': {
-      const f = flatten(req.problem, req.options);
-      const progress = throttledProgress(req.id);
       const t0 = performance.now();
-      const r = req.start
-        ? core.solveFrom(f.quads, f.keys, f.nKeys, f.optionsJson, req.start, progress)
-        : core.solve(f.quads, f.keys, f.nKeys, f.optionsJson, progress);
-      sendResult(req.id, collect(r, 'solve', performance.now() - t0));
-      return;
-    }
-    case 'solveText': {
-      const t0 = performance.now();
-      const r = core.solveProblem(req.problem.text, req.problem.optionsJson, throttledProgress(req.id), levelPoster(req.id));
-      sendResult(req.id, collect(r, 'solve', performance.now() - t0));
-      return;
-    }
-    case 'baselineText': {
-      const t0 = performance.now();
-      const r = core.baselineProblem(req.problem.text, req.problem.optionsJson, req.which);
-      sendResult(req.id, collect(r, req.which, performance.now() - t0));
+      const r = solve(req);
+      sendResult(req.id, collect(req.id, r, 'solve', performance.now() - t0));
       return;
     }
     case 'baseline': {
-      const f = flatten(req.problem, req.options);
+      const t = textOf(req.input);
       const t0 = performance.now();
-      const r = core.baseline(f.quads, f.keys, f.nKeys, f.optionsJson, req.which);
-      sendResult(req.id, collect(r, req.which, performance.now() - t0));
+      const r = core.baselineProblem(t.text, t.optionsJson, req.which);
+      sendResult(req.id, collect(req.id, r, req.which, performance.now() - t0));
+      return;
+    }
+    case 'export': {
+      const r = kept.get(req.of);
+      if (!r) throw Object.assign(new Error('the worker no longer holds this path: solve it again to export it'), { code: 'export-unavailable' });
+      post({ type: 'path', id: req.id, json: r.pathJson() });
       return;
     }
     case 'parseSurface': {
@@ -169,7 +217,7 @@ function handle(req: Request): void {
 ctx.onmessage = async (ev: MessageEvent<Request>) => {
   const req = ev.data;
   try {
-    await ready;
+    core = await ready;
   } catch (e) {
     post(errorReply(req.id, e, 'wasm init'));
     return;

@@ -5,6 +5,7 @@ import type { ColourMode } from '../scene/colors';
 import { frameSvg } from '../scene/svg-export';
 import type { MorphView } from '../scene/view';
 import type { PathResult } from '../solver/protocol';
+import { errorText } from '../session/errors';
 import { download } from './files';
 import { $ } from './panel';
 import { recordWebm } from './record';
@@ -15,15 +16,20 @@ export interface ExportContext {
   /** The path on screen, its topology and key 0. */
   shown: () => { result: PathResult; quads: Uint32Array; source: Float64Array } | null;
   name: () => string;
+  /** The path file of the path on screen (made by the worker on request). */
+  pathFile: () => Promise<string>;
   display: () => { colour: ColourMode; wireframe: boolean };
   banner: (text: string, kind?: 'error' | 'info') => void;
 }
 
 export function bindExports(c: ExportContext): void {
-  $('#export-path').addEventListener('click', () => {
-    const s = c.shown();
-    if (!s) return c.banner('Nothing solved yet', 'info');
-    download(`${c.name()}.path.json`, s.result.pathJson);
+  $('#export-path').addEventListener('click', async () => {
+    if (!c.shown()) return c.banner('Nothing solved yet', 'info');
+    try {
+      download(`${c.name()}.path.json`, await c.pathFile());
+    } catch (e) {
+      c.banner(`Export failed: ${errorText(e)}`);
+    }
   });
   $('#export-png').addEventListener('click', () => {
     c.view.render();

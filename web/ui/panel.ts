@@ -10,17 +10,6 @@ export function $(sel: string): HTMLElement {
   return e;
 }
 
-/** Frames per level of the ladder for `steps` per segment: 2, 4, … steps. */
-export function ladderFrames(steps: number, nKeys: number): number[] {
-  const out: number[] = [];
-  let s = 2;
-  const levels: number[] = [];
-  while (s < steps) levels.push(s), (s *= 2);
-  levels.push(steps);
-  for (const l of levels) out.push((nKeys - 1) * l + 1);
-  return out;
-}
-
 export class Panel {
   private readonly ladder = $('#ladder');
   private readonly status = $('#status');

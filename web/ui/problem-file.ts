@@ -9,6 +9,6 @@ import { parseProblem, type Problem } from '../solver/problem';
  * whose path is dropped.
  */
 export async function readProblemFile(client: SolverClient, text: string): Promise<Problem> {
-  await client.baselineText({ text, optionsJson: JSON.stringify({ steps: 1 }) }, 'linear');
+  await client.baselineOf({ kind: 'text', text, optionsJson: JSON.stringify({ steps: 1 }) }, 'linear');
   return parseProblem(text);
 }

@@ -7,14 +7,16 @@ import './view3d.css';
 import * as THREE from 'three';
 import { Playback, type LoopMode } from '../playback/clock';
 import { bindKeys } from '../playback/keyboard';
-import { SolverClient, isSolverError } from '../solver/client';
-import type { LevelInfo, PathResult, ProgressInfo } from '../solver/protocol';
+import { SolverError, coreError } from '../session/errors';
+import { MorphSession, type Preview as LevelPreview } from '../session/session';
+import { SolverClient } from '../solver/client';
+import type { PathResult, ProgressInfo, SolveInput } from '../solver/protocol';
 import { demoButtons } from '../ui/demo-buttons';
 import { download } from '../ui/files';
 import { drawStepPlot, fmt, reportTable } from '../ui/plots';
 import { FineMesh, PatchMesh, boxOf } from './meshes';
 import { Picker, type Side } from './picker';
-import { Problem3Error, keyFlat, nNodes, parseProblem3, problem3ToJson, toProblemText, type Problem3, type Vec3 } from './problem3';
+import { Problem3Error, keyFlat, nNodes, parseProblem3, problem3ToJson, type Problem3, type Vec3 } from './problem3';
 import * as S from './surface';
 import { Viewport } from './viewport';
 
@@ -40,23 +42,10 @@ interface Solved {
   steps: number;
 }
 
-/**
- * The latest ladder level's path of the solve in flight (the core's `levelDone`), drawn
- * and played until the final result replaces it; kept, marked cancelled, after Cancel.
- */
-interface Preview {
+/** The session's latest ladder level (drawn and played until the result replaces it; kept, marked cancelled, after Cancel). */
+interface Preview extends LevelPreview {
   problem: Problem3;
-  /** Steps per key segment at this level. */
-  steps: number;
-  nFrames: number;
   nNodes: number;
-  frames: Float64Array;
-  directors: Float64Array;
-  energy: number;
-  /** 1-based level and the ladder's length (0: not known yet). */
-  level: number;
-  nLevels: number;
-  cancelled: boolean;
 }
 
 interface View3dDebug {
@@ -177,6 +166,7 @@ const debug: View3dDebug = {
 window.__view3d = debug;
 
 const client = new SolverClient();
+const session = new MorphSession(client);
 const vSolve = new Viewport($('#host-solve'));
 const vLinear = new Viewport($('#host-linear'));
 vSolve.onCamera = () => vLinear.copyCamera(vSolve);
@@ -189,9 +179,8 @@ let mode: Mode = 'view';
 let loaded: Loaded | null = null;
 let solved: Solved | null = null;
 let preview: Preview | null = null;
-/** The solve in flight: its last progress and how many levels it has reported. */
+/** The solve in flight: its last progress. */
 let lastProgress: ProgressInfo | null = null;
-let levelsSeen = 0;
 let keyShown: number | null = null;
 let up = new THREE.Vector3(0, 1, 0);
 let loadGen = 0;
@@ -284,8 +273,7 @@ function banner(text: string | null, kind: 'error' | 'info' = 'error'): void {
 }
 
 function fail(what: string, e: unknown): void {
-  const o = (typeof e === 'object' && e !== null ? e : {}) as Record<string, unknown>;
-  const code = typeof o.code === 'string' ? o.code : e instanceof Problem3Error ? 'bad-file' : 'error';
+  const code = coreError(e, e instanceof Problem3Error ? 'bad-file' : 'error').code;
   const message = `${what}: ${S.errorText(e)}`;
   debug.error = { code, message };
   setStatus(message, 'error');
@@ -497,10 +485,8 @@ async function parseNamed(bytes: Uint8Array, name: string, format: S.SurfaceForm
     return await client.parseSurface(bytes, format);
   } catch (e) {
     // Keep the core's code (malformed-surface, empty-surface, …); the name says which file.
-    const code = (e as { code?: unknown } | null)?.code;
-    throw Object.assign(new Error(`${name}: ${e instanceof Error ? e.message : String(e)}`), {
-      code: typeof code === 'string' ? code : 'bad-surface',
-    });
+    const err = coreError(e, 'bad-surface');
+    throw new SolverError(`${name}: ${err.message}`, err.code);
   }
 }
 
@@ -544,7 +530,7 @@ async function setLoaded(l: Loaded): Promise<void> {
   debug.error = null;
   banner(null);
   solveGen++; // the solve in flight (if any) is for the old problem: drop its replies
-  client.cancel();
+  session.reset();
   cancelBtn.disabled = true;
   solveBtn.disabled = !l.problem;
   ladder(0, 0);
@@ -605,13 +591,13 @@ function ladder(n: number, active: number): void {
   );
 }
 
-function onProgress(p: ProgressInfo): void {
+session.on('progress', (p) => {
   lastProgress = p;
   ladder(p.nLevels, p.level);
   const text = `Solving: level ${p.level + 1}/${p.nLevels}, ${p.frames} frames, iteration ${p.iteration}, U = ${fmt(p.energy, 4)}`;
   setStatus(text, 'solving');
   setLoading(preview ? previewPill(preview) : text);
-}
+});
 
 function previewLabel(p: Preview): string {
   return `ladder level ${p.level}/${p.nLevels || '?'} (${p.nFrames} frames, U = ${fmt(p.energy, 4)})`;
@@ -624,22 +610,12 @@ function previewPill(p: Preview): string {
 }
 
 /** A ladder level's path arrived: draw and play it (its own frame count) until the result replaces it. */
-function onLevel(l: LevelInfo, problem: Problem3): void {
-  levelsSeen++;
+session.on('level', (l) => {
+  if (l.input.kind !== 'shell') return;
+  const problem = l.input.problem;
   const n = nNodes(problem);
   if (l.nFrames < 1 || l.frames.length !== l.nFrames * n * 3) return; // not a shell path of this mesh
-  preview = {
-    problem,
-    steps: l.steps,
-    nFrames: l.nFrames,
-    nNodes: n,
-    frames: l.frames,
-    directors: l.directors,
-    energy: l.energy,
-    level: levelsSeen,
-    nLevels: lastProgress?.nLevels ?? 0,
-    cancelled: false,
-  };
+  preview = { ...l, problem, nNodes: n };
   debug.previews++;
   syncPreviewDebug();
   keyShown = null;
@@ -647,8 +623,8 @@ function onLevel(l: LevelInfo, problem: Problem3): void {
   $('#u-solve').textContent = `preview, level ${preview.level}: U = ${fmt(l.energy, 4)}`;
   setPathFrames(l.nFrames);
   // Play from the solve's first level on; later levels keep the user's pause and place.
-  if (levelsSeen === 1 && mode !== 'pick') pb.play();
-}
+  if (l.level === 1 && mode !== 'pick') pb.play();
+});
 
 function syncPreviewDebug(): void {
   const p = preview;
@@ -672,7 +648,6 @@ function setPathFrames(n: number): void {
 /** Drop the preview (the view goes back to the solved path, or the keys). */
 function clearPreview(): void {
   lastProgress = null;
-  levelsSeen = 0;
   if (!preview) return;
   preview = null;
   syncPreviewDebug();
@@ -680,39 +655,44 @@ function clearPreview(): void {
   $('#u-solve').textContent = solved ? `U = ${fmt(solved.result.energy, 4)}` : '';
 }
 
+session.on('state', ({ solving }) => {
+  solveBtn.disabled = solving || !loaded?.problem;
+  cancelBtn.disabled = !solving;
+});
+session.on('error', ({ error }) => {
+  clearPreview();
+  fail('The solve failed', error);
+});
+session.on('cancelled', () => cancelled());
+
+/**
+ * Solve the loaded problem at the chosen steps: the ladder with level previews, the
+ * linear blend beside it; a warm start from the solved path when only the step count
+ * went down to a divisor of its own (one Newton level, no ladder).
+ */
 async function solve(): Promise<void> {
   const l = loaded;
   if (!l?.problem) return;
   const problem = l.problem;
   const gen = ++solveGen;
   const steps = Number(stepsSel.value) || problem.steps;
-  const text = toProblemText(problem, steps);
-  solveBtn.disabled = true;
-  cancelBtn.disabled = false;
+  const input: SolveInput = { kind: 'shell', problem, options: { steps } };
   clearPreview();
   ladder(0, 0);
   setStatus('Solving…', 'solving');
   setLoading(`Solving ${l.label} in the worker…`);
   const t0 = performance.now();
-  const linear = client.baselineText(text, 'linear').then(
-    (r) => r,
-    () => null,
-  );
+  const r = await session.solve({ input, levels: true, baselines: ['linear'], warm: true });
+  if (gen !== solveGen || !r) return;
   try {
-    const r = await client.solveText(text, onProgress, (lv) => {
-      if (gen === solveGen) onLevel(lv, problem);
-    });
-    if (gen !== solveGen) return;
     debug.timings.solveRoundTripMs = performance.now() - t0;
     debug.timings.solveWorkerMs = r.workerMs;
     if (r.dim !== 3)
-      throw Object.assign(
-        new Error('this build of the core solved the problem as 2D (its result has no dim 3): rebuild the wasm with the 3D shell solver'),
-        {
-          code: 'no-3d',
-        },
+      throw new SolverError(
+        'this build of the core solved the problem as 2D (its result has no dim 3): rebuild the wasm with the 3D shell solver',
+        'no-3d',
       );
-    const lin = await linear;
+    const lin = await session.path('linear', input).catch(() => null);
     if (gen !== solveGen) return;
     if (lin) debug.timings.linearWorkerMs = lin.workerMs;
     let inv = 0;
@@ -752,17 +732,8 @@ async function solve(): Promise<void> {
     if (mode !== 'pick') pb.play();
   } catch (e) {
     if (gen !== solveGen) return;
-    if (isSolverError(e, 'cancelled')) cancelled();
-    else if (isSolverError(e, 'superseded')) return;
-    else {
-      clearPreview();
-      fail('The solve failed', e);
-    }
-  } finally {
-    if (gen === solveGen) {
-      solveBtn.disabled = false;
-      cancelBtn.disabled = true;
-    }
+    clearPreview();
+    fail('The solve failed', e);
   }
 }
 
@@ -869,6 +840,7 @@ solveBtn.addEventListener('click', () => void solve());
 stepsSel.addEventListener('change', () => void solve());
 /** After Cancel: the last preview stays on screen, said to be an unfinished coarse level. */
 function cancelled(): void {
+  solveGen++;
   setLoading(null);
   if (!preview) return setStatus('Cancelled.', 'idle');
   preview.cancelled = true;
@@ -878,14 +850,7 @@ function cancelled(): void {
   banner(text, 'info');
   $('#u-solve').textContent = `cancelled preview, level ${preview.level}: U = ${fmt(preview.energy, 4)}`;
 }
-cancelBtn.addEventListener('click', () => {
-  if (client.cancel()) {
-    solveGen++;
-    cancelled();
-    solveBtn.disabled = false;
-    cancelBtn.disabled = true;
-  }
-});
+cancelBtn.addEventListener('click', () => session.cancel());
 $('#save').addEventListener('click', () => {
   const p = mode === 'pick' ? (picker.problem(Number(stepsSel.value) || 32) ?? loaded?.problem) : loaded?.problem;
   if (!p) return banner('Nothing to save yet: load a demo or pick a mesh.', 'info');
@@ -909,7 +874,7 @@ const PREVIEW_DRAW_MS = 80;
 let lastDraw = 0;
 let drawTimer: ReturnType<typeof setTimeout> | null = null;
 pb.onFrame = (f) => {
-  if (!preview || preview.cancelled || !client.solving) return drawFrame(f);
+  if (!preview || preview.cancelled || !session.solving) return drawFrame(f);
   const wait = PREVIEW_DRAW_MS - (performance.now() - lastDraw);
   if (wait <= 0) {
     lastDraw = performance.now();

@@ -98,12 +98,11 @@ export function nNodes(p: Problem3): number {
   return p.keys[0]?.length ?? 0;
 }
 
-/** The problem as the core's `solveProblem(text, options)` takes it; `steps` overrides the file's. */
-export function toProblemText(p: Problem3, steps?: number): { text: string; optionsJson: string } {
-  return {
-    text: JSON.stringify(problem3ToJson(p)),
-    optionsJson: JSON.stringify({ steps: steps ?? p.steps, method: 'newton', init: 'linear' }),
-  };
+/** The problem as the core's `solveProblem(text, options)` takes it; `opts.steps` overrides the file's. */
+export function toProblemText(p: Problem3, opts: { steps?: number; method?: string; energy?: string } = {}): { text: string; optionsJson: string } {
+  const o: Record<string, unknown> = { steps: opts.steps ?? p.steps, method: opts.method ?? 'newton', init: 'linear' };
+  if (opts.energy) o.energy = opts.energy;
+  return { text: JSON.stringify(problem3ToJson(p)), optionsJson: JSON.stringify(o) };
 }
 
 /** Key k's node positions, flat (nNodes × 3). */

@@ -3,8 +3,10 @@
 // of a frame. Surface files are parsed in the solver worker (`SolverClient.parseSurface`),
 // so that a hostile file cannot freeze the page. The math is the core's; this file only
 // loads the module and converts arrays.
-import init, * as core from '../pkg/morph_core.js';
-import wasmUrl from '../pkg/morph_core_bg.wasm?url';
+import type * as core from '../pkg/morph_core.js';
+import { loadCore as load, type Core } from '../session/wasm';
+
+export { errorText } from '../session/errors';
 
 export type SurfaceFormat = 'obj' | 'ply' | 'gltf' | 'glb';
 
@@ -17,12 +19,12 @@ export interface Mesh3 {
   triangles: Uint32Array;
 }
 
-let ready: Promise<unknown> | null = null;
+let wasm: Core | null = null;
 
-/** Load the page's wasm instance (once). */
-export function loadCore(): Promise<unknown> {
-  ready ??= init({ module_or_path: wasmUrl });
-  return ready;
+/** Load the page's wasm instance (once, shared with the detail morphs). */
+export async function loadCore(): Promise<Core> {
+  wasm = await load();
+  return wasm;
 }
 
 export function formatOf(name: string): SurfaceFormat | null {
@@ -30,12 +32,6 @@ export function formatOf(name: string): SurfaceFormat | null {
   return m ? (m[1]!.toLowerCase() as SurfaceFormat) : null;
 }
 
-/** An error of the core (code, message) or of this page. */
-export function errorText(e: unknown): string {
-  const o = (typeof e === 'object' && e !== null ? e : {}) as Record<string, unknown>;
-  const msg = e instanceof Error ? e.message : String(e);
-  return typeof o.code === 'string' && o.code !== 'internal' ? `${msg} (${o.code})` : msg;
-}
 
 /**
  * The elevation maps of every key's fine surface over the shell patches. `keyPositions`
@@ -66,7 +62,8 @@ export function buildDetail(
     vc[i] = s.positions.length / 3;
     tc[i] = s.triangles.length / 3;
   });
-  return core.buildSurfaceDetail(quads, keyPositions, keyDirectors, nKeys, pos, vc, tri, tc, resolution);
+  if (!wasm) throw new Error('the wasm core is not loaded (loadCore first)');
+  return wasm.buildSurfaceDetail(quads, keyPositions, keyDirectors, nKeys, pos, vc, tri, tc, resolution);
 }
 
 /** Segment and t of frame f with `steps` per key segment (last frame: last segment, t = 1). */

@@ -1,33 +1,38 @@
-// Actual Morph, the page: demos, the solved path drawn and played back, compare, editor.
-import './styles.css';
-import './ui/ui.css';
-import { DEMOS, demo } from './demos/index';
-import { DetailController, type DetailSnapshot } from './detail/index';
-import type { DetailDemoSpec } from './demos/detail-demos';
-import { Editor, type ChangeMode } from './editor/editor';
-import { editorMessage } from './editor/messages';
-import * as M from './editor/model';
-import { Playback, type LoopMode } from './playback/clock';
-import { bindKeys } from './playback/keyboard';
-import type { ColourMode } from './scene/colors';
-import { MorphView, type ViewData } from './scene/view';
-import { SolverClient, SolverError, isSolverError } from './solver/client';
-import { problemToJson, type Init, type Method, type Problem, type SolveOptions, type StepEnergy } from './solver/problem';
-import type { PathResult, SolveReport } from './solver/protocol';
-import { bindDrawer } from './ui/drawer';
-import { download, readText } from './ui/files';
-import { barLengthDeviation } from './ui/bar-length';
-import { CompareViews } from './ui/compare';
-import { demoButtons } from './ui/demo-buttons';
-import { bindExports } from './ui/exports';
-import { Onboarding } from './ui/onboarding';
-import * as idb from './ui/idb';
-import { loadPath, savePath } from './ui/path-cache';
-import { readProblemFile } from './ui/problem-file';
-import { Banner, SolveHud } from './ui/hud';
-import { $, Panel, drawLegend, ladderFrames } from './ui/panel';
-import { fmt } from './ui/plots';
-import * as store from './ui/storage';
+// Actual Morph, the 2D app: demos, the solved path drawn and played back, compare,
+// editor. A view over MorphSession (web/session/): the session solves (latest wins, live
+// warm starts, the ARAP preview, baselines, cancel, export); this file wires the page.
+import '../styles.css';
+import '../ui/ui.css';
+import { DEMOS, demo } from '../demos/index';
+import { DetailController, type DetailSnapshot } from '../detail/index';
+import type { DetailDemoSpec } from '../demos/detail-demos';
+import { Editor, type ChangeMode } from '../editor/editor';
+import { editorMessage } from '../editor/messages';
+import * as M from '../editor/model';
+import { Playback, type LoopMode } from '../playback/clock';
+import { bindKeys } from '../playback/keyboard';
+import type { ColourMode } from '../scene/colors';
+import { MorphView, type ViewData } from '../scene/view';
+import { errorText, type SolverError } from '../session/errors';
+import { MorphSession } from '../session/session';
+import { SolverClient } from '../solver/client';
+import { problemToJson, type Init, type Method, type Problem, type SolveOptions, type StepEnergy } from '../solver/problem';
+import type { PathResult, SolveInput } from '../solver/protocol';
+import { bindDrawer } from '../ui/drawer';
+import { download, readText } from '../ui/files';
+import { barLengthDeviation } from '../ui/bar-length';
+import { CompareViews } from '../ui/compare';
+import { demoButtons } from '../ui/demo-buttons';
+import { bindExports } from '../ui/exports';
+import { Onboarding } from '../ui/onboarding';
+import * as idb from '../ui/idb';
+import { loadPath, savePath } from '../ui/path-cache';
+import { readProblemFile } from '../ui/problem-file';
+import { Banner, SolveHud } from '../ui/hud';
+import { $, Panel, drawLegend } from '../ui/panel';
+import { fmt } from '../ui/plots';
+import * as store from '../ui/storage';
+import { DrawTimer, installDebug } from './debug';
 
 type Mode = 'morph' | 'compare' | 'edit';
 
@@ -42,81 +47,29 @@ interface Display {
   onionEvery: number;
 }
 
-/** What tests (and the curious) can read: the path on screen and timings. */
-interface MorphDebug {
-  result: PathResult | null;
-  problem: Problem | null;
-  quads: number[];
-  frame: number;
-  nFrames: number;
-  drawn: number;
-  drawnFrames: number[];
-  solves: number;
-  /** The path on screen after a reload was the kept one (no re-solve). */
-  restoredPath: boolean;
-  liveSolves: number;
-  error: { code: string; message: string; quad?: number; node?: number; key?: number } | null;
-  timings: {
-    demoClick?: number;
-    demoFirstDraw?: number;
-    demoSolvedDraw?: number;
-    lastRoundTripMs?: number;
-    lastWorkerMs?: number;
-    /** Per live solve: page → worker → page, and the core call inside the worker (ms). */
-    liveRoundTripMs: number[];
-    liveWorkerMs: number[];
-    /** Per live solve: the core's report (`init` = `given` for a warm start, iterations, `total_ms`, notes). */
-    liveReports: SolveReport[];
-  };
-  /** Warm-start the live re-solve from the previous path when it fits (default true; tests turn it off to compare). */
-  liveWarm: boolean;
-  baselines: Record<string, PathResult>;
-  workerStarts: () => number;
-  crashWorker: () => void;
-  editor: () => M.Project;
-  /** Page (CSS px) position of a world point in the main view. */
-  pageXY: (x: number, y: number) => [number, number];
-}
-
-declare global {
-  interface Window {
-    __morph: MorphDebug;
-  }
-}
-
-const debug: MorphDebug = {
-  result: null,
-  problem: null,
-  quads: [],
-  frame: 0,
-  nFrames: 0,
-  drawn: 0,
-  drawnFrames: [],
-  solves: 0,
-  restoredPath: false,
-  liveSolves: 0,
-  error: null,
-  timings: { liveRoundTripMs: [], liveWorkerMs: [], liveReports: [] },
-  liveWarm: true,
-  baselines: {},
-  workerStarts: () => client.starts,
-  crashWorker: () => client.crashForTest(),
-  editor: () => editor.project,
-  pageXY: (x, y) => {
-    const r = view.canvas.getBoundingClientRect();
-    const [sx, sy] = view.toScreen(x, y);
-    return [r.left + sx, r.top + sy];
-  },
-};
-window.__morph = debug;
-
-const panel = new Panel();
 const client = new SolverClient({
   onRestart: (why) => {
     if (why === 'worker-crashed' || why === 'worker-hung' || why === 'internal')
       banner('The solver stopped and was restarted; your project is intact.', 'info');
   },
 });
+const session = new MorphSession(client);
+const debug = installDebug(
+  {
+    workerStarts: () => client.starts,
+    crashWorker: () => client.crashForTest(),
+    editor: () => editor.project,
+    pageXY: (x, y) => {
+      const r = view.canvas.getBoundingClientRect();
+      const [sx, sy] = view.toScreen(x, y);
+      return [r.left + sx, r.top + sy];
+    },
+  },
+  { get: () => session.liveWarm, set: (v) => (session.liveWarm = v) },
+);
+const timer = new DrawTimer(debug);
+
+const panel = new Panel();
 const editor = new Editor($('#editor'));
 const mainHost = $('#morph-view');
 const view = new MorphView(mainHost);
@@ -142,14 +95,10 @@ let demoId: string | null = null;
 let edited = false;
 let options: SolveOptions = { method: 'newton', init: 'linear' };
 let display: Display = { colour: 'bands', wireframe: true, onionEvery: 0 };
-/** The last good path and the problem it solves. */
+/** The path on screen (the session's) with its problem, topology and key 0. */
 let shown: { result: PathResult; problem: Problem; quads: Uint32Array; source: Float64Array; preview: boolean } | null = null;
-let baselines: { forProblem: string; results: Map<string, PathResult> } | null = null;
-let fullGen = 0;
-let liveBusy = false;
-let livePending = false;
-let pendingFirstDraw: number | null = null;
-let pendingSolvedDraw: number | null = null;
+/** The baselines last shown beside the path (the step plot's ARAP curve). */
+let baselines: PathResult[] = [];
 
 // ---------------------------------------------------------------- drawing & playback
 
@@ -157,14 +106,7 @@ view.onDrawn = (f) => {
   debug.drawn++;
   debug.frame = f;
   if (debug.drawnFrames.length < 10_000) debug.drawnFrames.push(f);
-  if (pendingFirstDraw !== null && shown) {
-    debug.timings.demoFirstDraw = performance.now() - pendingFirstDraw;
-    pendingFirstDraw = null;
-  }
-  if (pendingSolvedDraw !== null && shown && !shown.preview) {
-    debug.timings.demoSolvedDraw = performance.now() - pendingSolvedDraw;
-    pendingSolvedDraw = null;
-  }
+  timer.drawn(!!shown, !!shown?.preview);
 };
 
 pb.onFrame = (f) => {
@@ -229,7 +171,7 @@ function accept(r: PathResult, problem: Problem, fit: boolean, preview = false):
       return o;
     }),
   );
-  panel.showResult(r, baselines ? [...baselines.results.values()] : [], barLength(r));
+  panel.showResult(r, baselines, barLength(r));
   panel.drawPlot(pb.frame);
   drawLegend(r);
   updateImageTexture();
@@ -245,6 +187,10 @@ function currentProblem(): Problem | null {
     return null;
   }
   return p;
+}
+
+function planeInput(problem: Problem, o: SolveOptions = options): SolveInput {
+  return { kind: 'plane', problem, options: { ...o } };
 }
 
 function showError(message: string, code: string, where: { quad?: number; node?: number; key?: number } = {}): void {
@@ -293,165 +239,91 @@ function setSolving(on: boolean): void {
   if (!on) hud.stop();
 }
 
-function cancelSolve(): void {
-  fullGen++;
-  client.cancel();
-  setSolving(false);
-  panel.setStatus('cancelled — the last good path stays on screen', 'info');
-  panel.setLadder([], 0, false);
-}
-const hud = new SolveHud($('#hud'), cancelSolve);
+const hud = new SolveHud($('#hud'), () => session.cancel());
 
-async function solveFull(): Promise<void> {
+/** The least-energy path of the editor's project (the session reports through its events). */
+async function solveFull(arapPreview = false): Promise<void> {
   const problem = currentProblem();
   if (!problem) return;
-  const gen = ++fullGen;
-  const solvedWith = { ...options };
-  livePending = false;
   // An error was about the inputs before this change; the solve says again if it stays.
   clearError();
-  const frames = ladderFrames(problem.steps, problem.keys.length);
-  panel.setLadder(options.init === 'arap' ? [frames[frames.length - 1]!] : frames, 0, false);
+  await session.solve({ input: planeInput(problem), arapPreview });
+}
+
+session.on('start', ({ ladder }) => {
+  panel.setLadder(ladder, 0, false);
   panel.setStatus(`solving (${options.method})…`, 'solving');
-  setSolving(true);
-  hud.start(`Solving the least-energy path (${options.method})`, frames);
-  const t0 = performance.now();
-  try {
-    // All keys equal (e.g. a fresh grid template): the morph stands still, and the linear
-    // blend (computed by the core, no solve needed) is that path.
-    const still = problem.keys.every((k) => k.every((v, n) => v[0] === problem.keys[0]![n]![0] && v[1] === problem.keys[0]![n]![1]));
-    const r = still
-      ? await client.baseline(problem, options, 'linear')
-      : await client.solve(problem, options, (p) => {
-          if (gen === fullGen) {
-            panel.progress(p, frames);
-            hud.progress(p, frames);
-          }
-        });
-    if (gen !== fullGen) return;
-    if (still) r.report.notes.push('all keys are equal, so the morph stands still: drag points on the target pane');
-    debug.timings.lastRoundTripMs = performance.now() - t0;
-    debug.timings.lastWorkerMs = r.workerMs;
-    debug.solves++;
-    clearError();
-    baselines = null;
-    accept(r, problem, true);
-    panel.setLadder(
-      r.report.levels.map((l) => l.frames),
-      0,
-      true,
-    );
-    panel.setStatus(
-      `solved: ${r.nFrames} frames, U = ${fmt(r.energy, 4)} in ${r.report.total_ms.toFixed(0)} ms${r.report.converged ? '' : ' (not converged)'}`,
-      'ready',
-    );
-    document.body.dataset.solved = String(debug.solves);
-    if (mode === 'compare') void updateCompare();
-    autosave();
-    void savePath(problem, solvedWith, r);
-  } catch (e) {
-    if (gen !== fullGen || isSolverError(e, 'superseded')) return;
-    if (isSolverError(e, 'cancelled')) {
-      panel.setStatus('cancelled — the last good path stays on screen', 'info');
-      panel.setLadder([], 0, false);
-      return;
-    }
-    const err = e instanceof SolverError ? e : new SolverError(e instanceof Error ? e.message : String(e), 'internal');
-    showError(err.message, err.code, err);
-  } finally {
-    if (gen === fullGen) setSolving(false);
-  }
+  hud.start(`Solving the least-energy path (${options.method})`, ladder);
+});
+session.on('state', ({ solving }) => setSolving(solving));
+session.on('progress', (p) => {
+  panel.progress(p, p.ladder);
+  hud.progress(p, p.ladder);
+});
+session.on('cancelled', () => {
+  panel.setStatus('cancelled — the last good path stays on screen', 'info');
+  panel.setLadder([], 0, false);
+});
+session.on('error', ({ error }) => showError(error.message, error.code, error));
+session.on('path', (e) => {
+  const problem = (e.input as Extract<SolveInput, { kind: 'plane' }>).problem;
+  const r = e.result;
+  if (e.preview) return accept(r, problem, true, true);
+  if (e.live) return acceptLive(r, problem, e.ms);
+  if (e.restored) return acceptRestored(r, problem);
+  debug.timings.lastRoundTripMs = e.ms;
+  debug.timings.lastWorkerMs = r.workerMs;
+  debug.solves++;
+  clearError();
+  baselines = [];
+  accept(r, problem, true);
+  panel.setLadder(
+    r.report.levels.map((l) => l.frames),
+    0,
+    true,
+  );
+  panel.setStatus(
+    `solved: ${r.nFrames} frames, U = ${fmt(r.energy, 4)} in ${r.report.total_ms.toFixed(0)} ms${r.report.converged ? '' : ' (not converged)'}`,
+    'ready',
+  );
+  document.body.dataset.solved = String(debug.solves);
+  if (mode === 'compare') void updateCompare();
+  autosave();
+  if (e.input.kind === 'plane') void savePath(problem, e.input.options, r);
+});
+
+function acceptLive(r: PathResult, problem: Problem, ms: number): void {
+  debug.timings.liveRoundTripMs.push(ms);
+  debug.timings.liveWorkerMs.push(r.workerMs);
+  debug.timings.liveReports.push(r.report);
+  debug.liveSolves++;
+  clearError();
+  accept(r, problem, false);
+  const from = r.report.init === 'given' ? 'warm start' : `from ${r.report.init}`;
+  panel.setStatus(`live: ${r.nFrames} frames in ${r.report.total_ms.toFixed(0)} ms, ${from} (full solve on release)`, 'solving');
 }
 
-/**
- * A warm start for `problem` at `steps` per segment from the path on screen, if that path
- * has the same mesh (quads and node count), the same number of keys and a step count that
- * is a multiple of `steps` (every stride-th frame is taken); else undefined. The keys' changes since that path (the drag) are added to it, blended
- * linearly in time within each segment, so the frames next to a moved key follow it rather
- * than leave a jump there (a jump starts Newton where the Hessian is indefinite, which
- * costs damped extra factorisations on larger drags).
- */
-function warmStart(problem: Problem, steps: number): Float64Array | undefined {
-  const s = shown;
-  if (!s || s.preview || s.result.kind !== 'solve') return undefined;
-  const nk = problem.keys.length;
-  const nNodes = problem.keys[0]?.length ?? 0;
-  // The path on screen may have more steps (the full solve): take every stride-th frame.
-  const shownSteps = (s.result.nFrames - 1) / (nk - 1);
-  if (s.problem.keys.length !== nk || s.result.nNodes !== nNodes || !Number.isInteger(shownSteps) || shownSteps % steps !== 0)
-    return undefined;
-  if (s.quads.length !== 4 * problem.quads.length || !problem.quads.every((q, i) => q.every((n, j) => s.quads[4 * i + j] === n)))
-    return undefined;
-  const m = 2 * nNodes;
-  const stride = shownSteps / steps;
-  const start = new Float64Array(((nk - 1) * steps + 1) * m);
-  for (let f = 0; f <= (nk - 1) * steps; f++) start.set(s.result.frames.subarray(f * stride * m, (f * stride + 1) * m), f * m);
-  const delta = problem.keys.map((key, k) => {
-    const d = new Float64Array(m);
-    key.forEach(([x, y], n) => {
-      const [x0, y0] = s.problem.keys[k]![n]!;
-      d[2 * n] = x - x0;
-      d[2 * n + 1] = y - y0;
-    });
-    return d;
-  });
-  for (let k = 0; k + 1 < nk; k++) {
-    const [a, b] = [delta[k]!, delta[k + 1]!];
-    if (a.every((v) => v === 0) && b.every((v) => v === 0)) continue;
-    for (let i = 1; i < steps; i++) {
-      const t = i / steps;
-      const o = (k * steps + i) * m;
-      for (let j = 0; j < m; j++) start[o + j] += (1 - t) * a[j]! + t * b[j]!;
-    }
-  }
-  return start;
+function acceptRestored(r: PathResult, problem: Problem): void {
+  accept(r, problem, true);
+  panel.setLadder(
+    r.report.levels.map((l) => l.frames),
+    0,
+    true,
+  );
+  panel.setStatus(`restored: ${r.nFrames} frames, U = ${fmt(r.energy, 4)} (solved before the reload; the inputs are unchanged)`, 'ready');
+  debug.restoredPath = true;
+  document.body.dataset.solved = 'restored';
 }
 
-/** While dragging: a quick solve at LIVE_STEPS; never more than one in flight (latest wins). */
-async function solveLive(): Promise<void> {
-  if (liveBusy) {
-    livePending = true;
-    return;
-  }
+/** While dragging: a quick warm-started solve (the session keeps one in flight, latest wins). */
+function solveLive(): void {
   const problem = M.toProblem(editor.project);
-  if (M.isIncomplete(problem)) return;
-  liveBusy = true;
-  livePending = false;
-  const gen = ++fullGen;
-  const t0 = performance.now();
-  try {
-    // Warm start: one Newton level from the previous path, which is a few pixels of drag
-    // away from the new optimum (the core resets its keys and pins to the new problem's,
-    // and falls back to ARAP if it has a collapsed element). Otherwise one Newton level
-    // from the ARAP path; the linear ladder is the fallback when ARAP has an inverted element.
-    const live: SolveOptions = { ...options, steps: LIVE_STEPS, init: 'arap' };
-    const start = debug.liveWarm ? warmStart(problem, LIVE_STEPS) : undefined;
-    const r = await client.solve(problem, live, undefined, start).catch((e: unknown) => {
-      if (isSolverError(e, 'no-valid-start') || isSolverError(e, 'bad-option'))
-        return client.solve(problem, { ...live, init: options.init });
-      throw e;
-    });
-    if (gen === fullGen) {
-      debug.timings.liveRoundTripMs.push(performance.now() - t0);
-      debug.timings.liveWorkerMs.push(r.workerMs);
-      debug.timings.liveReports.push(r.report);
-      debug.liveSolves++;
-      clearError();
-      accept(r, problem, false);
-      const from = r.report.init === 'given' ? 'warm start' : `from ${r.report.init}`;
-      panel.setStatus(`live: ${r.nFrames} frames in ${r.report.total_ms.toFixed(0)} ms, ${from} (full solve on release)`, 'solving');
-    }
-  } catch (e) {
-    if (gen === fullGen && e instanceof SolverError && e.code !== 'superseded' && e.code !== 'cancelled') showError(e.message, e.code, e);
-  } finally {
-    liveBusy = false;
-    if (livePending) void solveLive();
-  }
+  if (!M.isIncomplete(problem)) void session.solveLive(planeInput(problem), LIVE_STEPS);
 }
 
 editor.onChange = (_p, how: ChangeMode) => {
   edited = true;
-  if (how === 'live') void solveLive();
+  if (how === 'live') solveLive();
   else {
     syncControls();
     void solveFull();
@@ -481,55 +353,31 @@ editor.onBackgrounds = () => {
 // ---------------------------------------------------------------- compare
 
 async function updateCompare(): Promise<void> {
-  if (!shown) return;
   const s = shown;
-  const key = JSON.stringify(problemToJson(s.problem));
-  if (!baselines || baselines.forProblem !== key) {
-    const opts: SolveOptions = { ...options, steps: (s.result.nFrames - 1) / (s.problem.keys.length - 1) };
-    try {
-      const [lin, arap] = await Promise.all([client.baseline(s.problem, opts, 'linear'), client.baseline(s.problem, opts, 'arap')]);
-      if (shown !== s) return;
-      baselines = {
-        forProblem: key,
-        results: new Map([
-          ['linear', lin],
-          ['arap', arap],
-        ]),
-      };
-      debug.baselines = { linear: lin, arap };
-      panel.showResult(s.result, [lin, arap], barLength(s.result));
-    } catch (e) {
-      if (!isSolverError(e, 'superseded')) banner(`baseline failed: ${e instanceof Error ? e.message : String(e)}`);
-      return;
-    }
+  if (!s) return;
+  let lin: PathResult | null;
+  let arap: PathResult | null;
+  try {
+    [lin, arap] = await Promise.all([session.path('linear'), session.path('arap')]);
+  } catch (e) {
+    banner(`baseline failed: ${errorText(e)}`);
+    return;
   }
-  const other = ($('#compare-other') as HTMLInputElement).checked ? await otherEnergyPath(s) : undefined;
+  if (shown !== s || !lin || !arap) return;
+  baselines = [lin, arap];
+  debug.baselines = { linear: lin, arap };
+  panel.showResult(s.result, baselines, barLength(s.result));
+  let other: PathResult | undefined;
+  if (($('#compare-other') as HTMLInputElement).checked) {
+    // Not while a full solve runs (a solve would replace it): that solve redraws compare.
+    other = (await session.path('other').catch((e: SolverError) => void banner(`the other-energy path failed: ${errorText(e)}`))) ?? undefined;
+  }
   if (shown !== s) return;
-  const results = { solve: s.result, linear: baselines.results.get('linear')!, arap: baselines.results.get('arap')!, other };
-  compare.show({ quads: s.quads, source: s.source }, results, pb.frame, (r) => {
+  compare.show({ quads: s.quads, source: s.source }, { solve: s.result, linear: lin, arap, other }, pb.frame, (r) => {
     const dev = barLength(r);
     return dev === null ? '' : ` · bar length within ${(100 * dev).toFixed(1)} %`;
   });
   document.body.dataset.compare = 'ready';
-}
-
-/** The shown path's problem solved under the other step energy (cached with the baselines). */
-async function otherEnergyPath(s: NonNullable<typeof shown>): Promise<PathResult | undefined> {
-  if (!baselines) return undefined;
-  const cached = baselines.results.get('other');
-  if (cached) return cached;
-  // A solve supersedes the one in flight: wait for the full solve, which redraws compare.
-  if (document.body.dataset.solving === 'true') return undefined;
-  const energy = (s.result.report.energy ?? 'paper') === 'paper' ? 'symmetric' : 'paper';
-  const steps = (s.result.nFrames - 1) / (s.problem.keys.length - 1);
-  try {
-    const r = await client.solve(s.problem, { ...options, steps, energy });
-    baselines?.results.set('other', r);
-    return r;
-  } catch (e) {
-    if (!isSolverError(e, 'superseded')) banner(`the ${energy} path failed: ${e instanceof Error ? e.message : String(e)}`);
-    return undefined;
-  }
 }
 
 // ---------------------------------------------------------------- modes, demos, controls
@@ -551,25 +399,10 @@ function setMode(m: Mode): void {
   if (m === 'compare') void updateCompare();
 }
 
-/** Draw the (cheap) ARAP path at once while the least-energy path is solved. */
-function preview(problem: Problem): void {
-  const gen = fullGen + 1; // the solve that solveFull() is about to start
-  client
-    .baseline(problem, options, 'arap')
-    .then((r) => {
-      if (fullGen === gen && (shown === null || shown.preview)) accept(r, problem, true, true);
-    })
-    .catch(() => undefined); // the solve reports the error
-}
-
 function loadDemo(id: string): void {
   const d = demo(id);
   if (!d) return;
-  pendingFirstDraw = performance.now();
-  pendingSolvedDraw = pendingFirstDraw;
-  debug.timings.demoClick = pendingFirstDraw;
-  delete debug.timings.demoFirstDraw;
-  delete debug.timings.demoSolvedDraw;
+  timer.start();
   const p = d.problem();
   void detail.loadDemo(d.detail ?? null, p);
   saveDetail();
@@ -580,13 +413,13 @@ function loadDemo(id: string): void {
   demoId = id;
   edited = false;
   shown = null;
+  session.reset();
   syncControls();
   for (const b of document.querySelectorAll<HTMLButtonElement>('[data-demo]'))
     b.setAttribute('aria-pressed', String(b.dataset.demo === id));
   pb.seek(0);
-  preview(p);
   pb.play();
-  void solveFull();
+  void solveFull(true);
   autosave();
 }
 
@@ -697,7 +530,7 @@ function bindControls(): void {
   nu.addEventListener('input', () => ($('#poisson-out').textContent = Number(nu.value).toFixed(2)));
   nu.addEventListener('change', () => editProject((p) => (p.material.poisson = Math.max(-0.95, Math.min(0.49, Number(nu.value))))));
   $('#solve').addEventListener('click', () => void solveFull());
-  $('#cancel').addEventListener('click', cancelSolve);
+  $('#cancel').addEventListener('click', () => session.cancel());
   // Files.
   const open = $('#open-file') as HTMLInputElement;
   $('#open').addEventListener('click', () => open.click());
@@ -720,7 +553,7 @@ function bindControls(): void {
     demoId = null;
     options = { ...options, energy: p.energy ?? 'paper' };
     syncControls();
-    pendingFirstDraw = null;
+    timer.skipFirst();
     autosave();
     await solveFull();
   });
@@ -734,6 +567,7 @@ function bindControls(): void {
     pb,
     shown: () => shown,
     name: () => demoId ?? 'morph',
+    pathFile: () => session.exportPath(),
     display: () => display,
     banner,
   });
@@ -749,23 +583,8 @@ async function resume(problem: Problem, spec: DetailDemoSpec | undefined): Promi
   const [path, snap] = await Promise.all([loadPath(problem, options), idb.get<DetailSnapshot>(DETAIL_KEY)]);
   if (snap) void detail.restore(snap, problem);
   else if (spec) void detail.loadDemo(spec, problem);
-  if (path) {
-    accept(path, problem, true);
-    panel.setLadder(
-      path.report.levels.map((l) => l.frames),
-      0,
-      true,
-    );
-    panel.setStatus(
-      `restored: ${path.nFrames} frames, U = ${fmt(path.energy, 4)} (solved before the reload; the inputs are unchanged)`,
-      'ready',
-    );
-    debug.restoredPath = true;
-    document.body.dataset.solved = 'restored';
-  } else {
-    preview(problem);
-    await solveFull();
-  }
+  if (path) session.restore(path, planeInput(problem));
+  else await solveFull(true);
   pb.play();
 }
 
