@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Runs every check and test, then prints ONE summary line `N passed, M failed` (last line).
-# N/M add up cargo's native tests, the wasm tests (wasm-pack test --node) and the
-# Playwright tests. A check that fails (fmt, clippy, a build, tsc) or a test step that
-# breaks without reporting a failed test (e.g. a compile error) counts as 1 failed.
+# N/M add up cargo's native tests, the wasm tests (wasm-pack test --node), the
+# TypeScript unit tests (vitest, tests/unit/) and the Playwright tests. A check that
+# fails (fmt, clippy, a build, tsc) or a test step that breaks without reporting a
+# failed test (e.g. a compile error) counts as 1 failed.
 # Exits non-zero if anything failed.
 set -uo pipefail
 
@@ -57,6 +58,11 @@ playwright_counts() {
   strip_ansi <"$1" | sed -n 's/^playwright: \([0-9][0-9]*\) passed, \([0-9][0-9]*\) failed$/\1 \2/p' | tail -n 1
 }
 
+# Vitest: the line printed by tests/unit/reporter.ts.
+unit_counts() {
+  strip_ansi <"$1" | sed -n 's/^unit: \([0-9][0-9]*\) passed, \([0-9][0-9]*\) failed$/\1 \2/p' | tail -n 1
+}
+
 # A test step: adds its counted tests.
 tests() {
   local name=$1 parser=$2; shift 2
@@ -95,6 +101,8 @@ tests wasm-chrome cargo_counts env WASM_BINDGEN_USE_BROWSER=1 wasm-pack test --h
 
 if check wasm-build wasm-pack build crates/morph-core --release --target web --out-dir ../../web/pkg; then
   check tsc tsc --noEmit -p .
+  # The unit tests import web/pkg's module (not initialised): after the wasm build.
+  tests unit unit_counts vitest run
   if check vite-build vite build; then
     tests playwright playwright_counts playwright test
   else
@@ -102,6 +110,7 @@ if check wasm-build wasm-pack build crates/morph-core --release --target web --o
   fi
 else
   skip tsc "wasm build failed"
+  skip unit "wasm build failed"
   skip vite-build "wasm build failed"
   skip playwright "wasm build failed"
 fi

@@ -13,7 +13,7 @@ import { problemToJson, type SolveOptions } from '../solver/problem';
 import type { LevelInfo, PathResult, ProgressInfo, SolveInput } from '../solver/protocol';
 import { problem3ToJson } from '../view3d/problem3';
 import { Emitter } from './emitter';
-import { SolverError, coreError, isSolverError } from './errors';
+import { SolverError, coreError } from './errors';
 import { shellWarmStart, warmStart } from './warm';
 
 type PlaneInput = Extract<SolveInput, { kind: 'plane' }>;
@@ -211,8 +211,9 @@ export class MorphSession extends Emitter<SessionEvents> {
       this.emit('path', { ...this.shown, restored: false, ms: now() - t0 });
       return r;
     } catch (e) {
-      if (gen !== this.gen || isSolverError(e, 'superseded') || isSolverError(e, 'cancelled')) return null;
-      this.error = coreError(e);
+      const err = coreError(e);
+      if (gen !== this.gen || err.code === 'superseded' || err.code === 'cancelled') return null;
+      this.error = err;
       this.preview = null;
       this.emit('error', { error: this.error, live: false });
       return null;
@@ -243,7 +244,8 @@ export class MorphSession extends Emitter<SessionEvents> {
       const live: PlaneInput = { ...input, options: { ...options, steps, init: 'arap' } };
       const start = this.liveWarm ? this.warmStartFor(input, steps) : undefined;
       const r = await this.solver.run(live, start ? { start } : {}).catch((e: unknown) => {
-        if (isSolverError(e, 'no-valid-start') || isSolverError(e, 'bad-option'))
+        const code = coreError(e).code;
+        if (code === 'no-valid-start' || code === 'bad-option')
           return this.solver.run({ ...live, options: { ...live.options, init: options.init } });
         throw e;
       });
@@ -254,8 +256,9 @@ export class MorphSession extends Emitter<SessionEvents> {
         this.emit('path', { ...this.shown, restored: false, ms: now() - t0 });
       }
     } catch (e) {
-      if (gen === this.gen && !isSolverError(e, 'superseded') && !isSolverError(e, 'cancelled')) {
-        this.error = coreError(e);
+      const err = coreError(e);
+      if (gen === this.gen && err.code !== 'superseded' && err.code !== 'cancelled') {
+        this.error = err;
         this.emit('error', { error: this.error, live: true });
       }
     } finally {
@@ -313,7 +316,7 @@ export class MorphSession extends Emitter<SessionEvents> {
     try {
       return await this.ensure(kind, base);
     } catch (e) {
-      if (isSolverError(e, 'superseded')) return null;
+      if (coreError(e).code === 'superseded') return null;
       throw coreError(e);
     }
   }
@@ -329,7 +332,7 @@ export class MorphSession extends Emitter<SessionEvents> {
       result.pathJson = await this.solver.exportPath(result);
     } catch (e) {
       const how = this.made.get(result);
-      if (!isSolverError(e, 'export-unavailable') || !how || this.solving) throw coreError(e);
+      if (coreError(e).code !== 'export-unavailable' || !how || this.solving) throw coreError(e);
       const again =
         result.kind === 'solve'
           ? await this.solver.run(how.input, how.start ? { start: how.start } : {})
