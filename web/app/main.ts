@@ -3,26 +3,23 @@
 // warm starts, the ARAP preview, baselines, cancel, export); this file wires the page.
 import '../styles.css';
 import '../ui/ui.css';
-import { DEMOS, demo } from '../demos/index';
+import { demo } from '../demos/index';
 import { DetailController, type DetailSnapshot } from '../detail/index';
 import type { DetailDemoSpec } from '../demos/detail-demos';
 import { Editor, type ChangeMode } from '../editor/editor';
 import { editorMessage } from '../editor/messages';
 import * as M from '../editor/model';
-import { Playback, type LoopMode } from '../playback/clock';
+import { Playback } from '../playback/clock';
 import { bindKeys } from '../playback/keyboard';
-import type { ColourMode } from '../scene/colors';
 import { MorphView, type ViewData } from '../scene/view';
 import { errorText, type SolverError } from '../session/errors';
 import { MorphSession } from '../session/session';
 import { SolverClient } from '../solver/client';
-import { problemToJson, type Init, type Method, type Problem, type SolveOptions, type StepEnergy } from '../solver/problem';
+import { problemToJson, type Problem, type SolveOptions, type StepEnergy } from '../solver/problem';
 import type { PathResult, SolveInput } from '../solver/protocol';
-import { bindDrawer } from '../ui/drawer';
-import { download, readText } from '../ui/files';
+import { download } from '../ui/files';
 import { barLengthDeviation } from '../ui/bar-length';
 import { CompareViews } from '../ui/compare';
-import { demoButtons } from '../ui/demo-buttons';
 import { bindExports } from '../ui/exports';
 import { Onboarding } from '../ui/onboarding';
 import * as idb from '../ui/idb';
@@ -32,20 +29,13 @@ import { Banner, SolveHud } from '../ui/hud';
 import { $, Panel, drawLegend } from '../ui/panel';
 import { fmt } from '../ui/plots';
 import * as store from '../ui/storage';
+import { bindAppControls, type Display, type Mode } from './controls';
 import { DrawTimer, installDebug } from './debug';
-
-type Mode = 'morph' | 'compare' | 'edit';
 
 /** Steps per segment while dragging. */
 const LIVE_STEPS = 16;
 /** The user's outlines and images in IndexedDB (web/ui/idb.ts). */
 const DETAIL_KEY = 'detail/v1';
-
-interface Display {
-  colour: ColourMode;
-  wireframe: boolean;
-  onionEvery: number;
-}
 
 const client = new SolverClient({
   onRestart: (why) => {
@@ -486,82 +476,44 @@ function autosave(): void {
 }
 
 function bindControls(): void {
-  bindDrawer();
-  demoButtons($('.demos'), DEMOS, (d) => loadDemo(d.id));
-  for (const b of document.querySelectorAll<HTMLButtonElement>('button[data-mode]'))
-    b.addEventListener('click', () => setMode(b.dataset.mode as Mode));
-  $('#play').addEventListener('click', () => pb.toggle());
-  $('#prev').addEventListener('click', () => pb.step(-1));
-  $('#next').addEventListener('click', () => pb.step(1));
-  const scrub = $('#scrub') as HTMLInputElement;
-  scrub.addEventListener('input', () => {
-    pb.pause();
-    pb.seek(Number(scrub.value));
+  bindAppControls({
+    pb,
+    loadDemo,
+    setMode,
+    setDisplay,
+    setOptions: (o) => {
+      options = { ...options, ...o };
+      autosave();
+      void solveFull();
+    },
+    setEnergy,
+    updateCompare: () => void updateCompare(),
+    editProject,
+    project: () => editor.project,
+    banner,
+    solve: () => void solveFull(),
+    cancel: () => session.cancel(),
+    open: async (text) => {
+      const p = await readProblemFile(client, text);
+      bannerBox.clear('file');
+      void detail.loadDemo(null, p);
+      saveDetail();
+      editor.history.push(editor.project);
+      editor.load(M.fromProblem(p));
+      demoId = null;
+      options = { ...options, energy: p.energy ?? 'paper' };
+      syncControls();
+      timer.skipFirst();
+      autosave();
+      void solveFull();
+    },
+    save: () => {
+      const p = M.toProblem(editor.project);
+      if (M.isIncomplete(p)) return banner(`Not saved: ${p.message}`, 'info');
+      download(`${demoId ?? 'morph'}.problem.json`, JSON.stringify(problemToJson({ ...p, energy: options.energy ?? 'paper' }), null, 1));
+    },
   });
-  $('#speed').addEventListener('change', (e) => (pb.speed = Number((e.target as HTMLSelectElement).value)));
-  $('#loop').addEventListener('change', (e) => (pb.mode = (e.target as HTMLSelectElement).value as LoopMode));
-  $('#colour').addEventListener('change', (e) => setDisplay({ colour: (e.target as HTMLSelectElement).value as ColourMode }));
-  $('#wireframe').addEventListener('change', (e) => setDisplay({ wireframe: (e.target as HTMLInputElement).checked }));
-  $('#onion').addEventListener('change', (e) => setDisplay({ onionEvery: Number((e.target as HTMLSelectElement).value) }));
-  $('#method').addEventListener('change', (e) => {
-    options = { ...options, method: (e.target as HTMLSelectElement).value as Method };
-    autosave();
-    void solveFull();
-  });
-  $('#init').addEventListener('change', (e) => {
-    options = { ...options, init: (e.target as HTMLSelectElement).value as Init };
-    autosave();
-    void solveFull();
-  });
-  $('#energy').addEventListener('change', (e) => setEnergy((e.target as HTMLSelectElement).value === 'symmetric' ? 'symmetric' : 'paper'));
   panel.onSwitchEnergy = () => setEnergy('symmetric');
-  $('#compare-other').addEventListener('change', () => void updateCompare());
-  $('#steps').addEventListener('change', (e) => editProject((p) => (p.steps = Number((e.target as HTMLSelectElement).value))));
-  const young = $('#young') as HTMLInputElement;
-  young.addEventListener('change', () => {
-    const v = Number(young.value);
-    if (!(v > 0)) {
-      young.value = String(editor.project.material.young);
-      return banner('E must be positive', 'info');
-    }
-    editProject((p) => (p.material.young = v));
-  });
-  const nu = $('#poisson') as HTMLInputElement;
-  nu.addEventListener('input', () => ($('#poisson-out').textContent = Number(nu.value).toFixed(2)));
-  nu.addEventListener('change', () => editProject((p) => (p.material.poisson = Math.max(-0.95, Math.min(0.49, Number(nu.value))))));
-  $('#solve').addEventListener('click', () => void solveFull());
-  $('#cancel').addEventListener('click', () => session.cancel());
-  // Files.
-  const open = $('#open-file') as HTMLInputElement;
-  $('#open').addEventListener('click', () => open.click());
-  open.addEventListener('change', async () => {
-    const f = open.files?.[0];
-    open.value = '';
-    if (!f) return;
-    let p: Problem;
-    try {
-      p = await readProblemFile(client, await readText(f));
-    } catch (e) {
-      banner(`Cannot open “${f.name}”: ${e instanceof Error ? e.message : String(e)}. Your project is unchanged.`, 'error', 'file');
-      return;
-    }
-    bannerBox.clear('file');
-    void detail.loadDemo(null, p);
-    saveDetail();
-    editor.history.push(editor.project);
-    editor.load(M.fromProblem(p));
-    demoId = null;
-    options = { ...options, energy: p.energy ?? 'paper' };
-    syncControls();
-    timer.skipFirst();
-    autosave();
-    await solveFull();
-  });
-  $('#save').addEventListener('click', () => {
-    const p = M.toProblem(editor.project);
-    if (M.isIncomplete(p)) return banner(`Not saved: ${p.message}`, 'info');
-    download(`${demoId ?? 'morph'}.problem.json`, JSON.stringify(problemToJson({ ...p, energy: options.energy ?? 'paper' }), null, 1));
-  });
   bindExports({
     view,
     pb,

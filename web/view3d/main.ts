@@ -13,9 +13,14 @@ import { SolverClient } from '../solver/client';
 import type { PathResult, ProgressInfo, SolveInput } from '../solver/protocol';
 import { demoButtons } from '../ui/demo-buttons';
 import { download } from '../ui/files';
-import { drawStepPlot, fmt, reportTable } from '../ui/plots';
-import { FineMesh, PatchMesh, boxOf } from './meshes';
-import { Picker, type Side } from './picker';
+import { drawStepPlot, fmt } from '../ui/plots';
+import { boxOf } from './meshes';
+import type { View3dDebug } from './debug';
+import { DEMOS, type Demo3 } from './demos';
+import { elevationMaps, type ElevationMaps } from './elevation';
+import { renderMetrics } from './panel';
+import { ShapeView } from './shape-view';
+import { Picker } from './picker';
 import { Problem3Error, keyFlat, nNodes, parseProblem3, problem3ToJson, type Problem3, type Vec3 } from './problem3';
 import * as S from './surface';
 import { Viewport } from './viewport';
@@ -31,7 +36,7 @@ interface Loaded {
   surfaces: (S.Mesh3 | null)[];
   names: string[];
   /** The elevation maps, built after the first solve (they depend on the keys only); null model: they failed. */
-  detail?: { model: S.SurfaceDetail | null; tris: Uint32Array | null; note: string; banner?: string };
+  detail?: ElevationMaps;
 }
 
 interface Solved {
@@ -48,82 +53,11 @@ interface Preview extends LevelPreview {
   nNodes: number;
 }
 
-interface View3dDebug {
-  demo: string | null;
-  solves: number;
-  /** The preview on screen (a ladder level's path while solving, or after Cancel), or null. */
-  preview: { steps: number; nFrames: number; level: number; nLevels: number; energy: number; cancelled: boolean; fine: boolean } | null;
-  /** Ladder-level previews received since the page opened. */
-  previews: number;
-  frame: number;
-  nFrames: number;
-  energy: number | null;
-  linearEnergy: number | null;
-  invertedCount: number | null;
-  nQuads: number;
-  nNodes: number;
-  detail: boolean;
-  error: { code: string; message: string } | null;
-  timings: {
-    solveRoundTripMs?: number;
-    solveWorkerMs?: number;
-    linearWorkerMs?: number;
-    detailMs?: number;
-    surfaceAtMs?: number;
-    loadMs?: number;
-  };
-  /** Draw key k's input shape in the main view instead of the path (null: the path again). */
-  showKey: (k: number | null) => void;
-  pick: () => { nodes: number; quads: number[][]; corners: number[]; pending: boolean };
-  /** Client position of a world point in pick view A (0) or B (1). */
-  pickClient: (side: Side, p: Vec3) => [number, number];
-  /** A few vertices of key k's fine surface (every `every`-th), for tests. */
-  surfaceVertices: (k: number, every: number) => Vec3[];
-  renders: () => number;
-}
-
-declare global {
-  interface Window {
-    __view3d: View3dDebug;
-  }
-}
-
 const $ = <T extends HTMLElement = HTMLElement>(sel: string): T => {
   const el = document.querySelector<T>(sel);
   if (!el) throw new Error(`missing ${sel}`);
   return el;
 };
-
-// ---- demos: every web/demos/3d/<name>.json with its surfaces <name>-<k>.(obj|ply|gltf|glb) ----
-const FILES = import.meta.glob('../demos/3d/*', { query: '?url', import: 'default', eager: true }) as Record<string, string>;
-const LABELS: Record<string, { label: string; title: string; order: number }> = {
-  vase: {
-    label: 'Disk → vase',
-    title: 'The paper’s Fig. 6: a circular disk morphs into a vase (shell patches + elevation maps)',
-    order: 0,
-  },
-  heads: { label: 'Heads', title: 'The paper’s Fig. 5: one human head into another, on a cube-sphere shell mesh', order: 1 },
-};
-interface Demo3 {
-  id: string;
-  label: string;
-  title: string;
-  problemUrl: string;
-  surfaces: { url: string; name: string; format: S.SurfaceFormat }[];
-}
-const DEMOS: Demo3[] = Object.keys(FILES)
-  .map((p) => /\/([\w-]+)\.json$/.exec(p)?.[1])
-  .filter((id): id is string => !!id)
-  .map((id) => {
-    const surfaces = Object.keys(FILES)
-      .map((p) => ({ p, m: new RegExp(`/${id}-(\\d+)\\.(obj|ply|gltf|glb)$`, 'i').exec(p) }))
-      .filter((x) => x.m)
-      .sort((a, b) => Number(a.m![1]) - Number(b.m![1]))
-      .map((x) => ({ url: FILES[x.p]!, name: x.p.split('/').pop()!, format: x.m![2]!.toLowerCase() as S.SurfaceFormat }));
-    const l = LABELS[id] ?? { label: id, title: id, order: 9 };
-    return { id, label: l.label, title: l.title, problemUrl: FILES[`../demos/3d/${id}.json`]!, surfaces, order: l.order };
-  })
-  .sort((a, b) => a.order - b.order || a.id.localeCompare(b.id));
 
 // ---- page state ----
 const debug: View3dDebug = {
@@ -188,54 +122,6 @@ let solveGen = 0;
 let pickedFor: Loaded | null = null;
 let bannerTimer: ReturnType<typeof setTimeout> | null = null;
 
-/** What one viewport draws: the coarse patches and, when there is one, a fine surface. */
-class ShapeView {
-  patch: PatchMesh | null = null;
-  fine: FineMesh | null = null;
-  private fineTris: Uint32Array | null = null;
-  constructor(readonly vp: Viewport) {}
-
-  reset(): void {
-    if (this.patch) this.vp.root.remove(this.patch.group), this.patch.dispose();
-    if (this.fine) this.vp.root.remove(this.fine.mesh), this.fine.dispose();
-    this.patch = null;
-    this.fine = null;
-    this.fineTris = null;
-  }
-
-  /** Coarse positions x (nNodes × 3 at offset) and optional fine vertex positions over `tris`. */
-  show(
-    quads: Uint32Array,
-    n: number,
-    x: ArrayLike<number>,
-    offset: number,
-    fine: { tris: Uint32Array; pos: ArrayLike<number> } | null,
-  ): void {
-    if (!this.patch || this.patch.nodes.geometry.getAttribute('position').count !== n || this.patch.quads !== quads) {
-      if (this.patch) this.vp.root.remove(this.patch.group), this.patch.dispose();
-      this.patch = new PatchMesh(quads, n);
-      this.vp.root.add(this.patch.group);
-    }
-    this.patch.update(x, offset);
-    if (fine) {
-      if (!this.fine || this.fineTris !== fine.tris) {
-        if (this.fine) this.vp.root.remove(this.fine.mesh), this.fine.dispose();
-        this.fine = new FineMesh(fine.tris, fine.pos.length / 3);
-        this.fineTris = fine.tris;
-        this.vp.root.add(this.fine.mesh);
-      }
-      this.fine.update(fine.pos);
-    }
-    const detail = !!fine && showDetail.checked;
-    if (this.fine) this.fine.mesh.visible = detail;
-    this.patch.surface.visible = !detail;
-    this.patch.edges.visible = showMesh.checked;
-    this.patch.nodes.visible = showMesh.checked;
-    this.vp.request();
-  }
-}
-const shapeSolve = new ShapeView(vSolve);
-const shapeLinear = new ShapeView(vLinear);
 
 // ---- elements ----
 const showDetail = $<HTMLInputElement>('#show-detail');
@@ -245,11 +131,13 @@ const solveBtn = $<HTMLButtonElement>('#solve');
 const cancelBtn = $<HTMLButtonElement>('#cancel');
 const statusEl = $('#status');
 const ladderEl = $('#ladder');
-const metricsEl = $('#metrics');
 const plot = $<HTMLCanvasElement>('#step-plot');
 const scrub = $<HTMLInputElement>('#scrub');
 const frameLabel = $('#frame-label');
 const playBtn = $<HTMLButtonElement>('#play');
+const viewStyle = () => ({ detail: showDetail.checked, mesh: showMesh.checked });
+const shapeSolve = new ShapeView(vSolve, viewStyle);
+const shapeLinear = new ShapeView(vLinear, viewStyle);
 
 function setStatus(text: string, state: 'loading' | 'solving' | 'ready' | 'error' | 'idle'): void {
   statusEl.textContent = text;
@@ -401,44 +289,7 @@ function upAxis(l: Loaded): THREE.Vector3 {
 
 // ---- metrics ----
 function metrics(): void {
-  const rows: [string, string][] = [];
-  if (solved) {
-    const r = solved.result;
-    rows.push(['U, physics', fmt(r.energy, 4)]);
-    if (solved.linear) rows.push(['U, linear blend', fmt(solved.linear.energy, 4)]);
-    if (solved.linear && r.energy > 0) rows.push(['linear / physics', `${fmt(solved.linear.energy / r.energy, 3)}×`]);
-    rows.push(['frames', String(r.nFrames)]);
-    rows.push(['quads · nodes', `${r.nQuads} · ${r.nNodes}`]);
-    rows.push(['inverted elements', String(debug.invertedCount ?? 0)]);
-    if (debug.timings.solveWorkerMs !== undefined) rows.push(['solve time', `${(debug.timings.solveWorkerMs / 1000).toFixed(2)} s`]);
-    if (detailTris) rows.push(['fine triangles', String(detailTris.length / 3)]);
-  } else if (loaded?.problem) {
-    rows.push(['quads · nodes', `${loaded.problem.quads.length} · ${nNodes(loaded.problem)}`]);
-    rows.push(['keys', String(loaded.problem.keys.length)]);
-  }
-  metricsEl.replaceChildren(
-    ...rows.flatMap(([k, v]) => {
-      const dt = document.createElement('dt');
-      dt.textContent = k;
-      const dd = document.createElement('dd');
-      dd.textContent = v;
-      dd.dataset.metric = k;
-      return [dt, dd];
-    }),
-  );
-  plot.hidden = !solved;
-  $('#report').hidden = !solved;
-  $('.plot-key').hidden = !solved;
-  $('#u-solve').textContent = solved ? `U = ${fmt(solved.result.energy, 4)}` : '';
-  $('#u-linear').textContent = solved?.linear ? `U = ${fmt(solved.linear.energy, 4)}` : solved ? 'not available' : '';
-  reportTable($<HTMLTableElement>('#report'), solved?.result.report ?? null);
-  $('#notes').replaceChildren(
-    ...(solved?.result.report.notes ?? []).map((n) => {
-      const li = document.createElement('li');
-      li.textContent = n;
-      return li;
-    }),
-  );
+  renderMetrics(solved && { ...solved, inverted: debug.invertedCount ?? 0, workerMs: debug.timings.solveWorkerMs, fineTriangles: detailTris && detailTris.length / 3 }, loaded?.problem ?? null);
 }
 
 function detailNote(text: string): void {
@@ -737,39 +588,13 @@ async function solve(): Promise<void> {
   }
 }
 
-/**
- * The elevation maps of the loaded surfaces over the problem's keys: the file's directors,
- * or none (the core then takes the default directors, the nodal normals, which is the
- * direction the solver's default directors have too).
- */
+/** The elevation maps of the loaded surfaces (the loading pill says so; the time goes to the debug hook). */
 function buildDetail(problem: Problem3, l: Loaded): NonNullable<Loaded['detail']> {
-  const none = (note: string) => ({ model: null, tris: null, note });
-  const nk = problem.keys.length;
-  if (l.surfaces.length !== nk || l.surfaces.some((x) => !x))
-    return none('No fine surface for every key: the coarse shell patches are shown shaded.');
-  const n = nNodes(problem) * 3;
-  const kp = new Float64Array(nk * n);
-  for (let k = 0; k < nk; k++) kp.set(keyFlat(problem, k), k * n);
-  const kd = problem.directors ? Float64Array.from(problem.directors.flat(2)) : new Float64Array(0);
   setLoading('Building the elevation maps…');
-  const t0 = performance.now();
-  try {
-    const model = S.buildDetail(quadArray(problem), kp, kd, nk, l.surfaces as S.Mesh3[], DETAIL_RESOLUTION);
-    debug.timings.detailMs = performance.now() - t0;
-    const missed = Array.from({ length: nk }, (_, k) => model.keyMissed(k).reduce((a, b) => a + b, 0));
-    const note =
-      `Fine surfaces: ${l.names.join(', ')}; elevation maps at resolution ${model.resolution} (built in ${debug.timings.detailMs.toFixed(0)} ms)` +
-      (missed.some((m) => m > 0) ? `; grid vertices that missed the fine surface, per key: ${missed.join(', ')}.` : '.');
-    return { model, tris: model.triangles(), note };
-  } catch (e) {
-    // The path is good; only the fine surfaces do not fit this mesh (e.g. a picked mesh
-    // that covers part of them): say why and show the coarse patches.
-    const msg = `The fine surfaces could not be mapped onto this mesh: ${S.errorText(e)}. Showing the coarse shell patches.`;
-    return { ...none(msg), banner: msg };
-  }
+  const d = elevationMaps(problem, l.surfaces, l.names);
+  if (d.ms !== undefined) debug.timings.detailMs = d.ms;
+  return d;
 }
-/** Samples per patch side of the rebuilt surface. */
-const DETAIL_RESOLUTION = 16;
 
 // ---- modes ----
 function setMode(m: Mode): void {
