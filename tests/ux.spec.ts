@@ -49,6 +49,35 @@ for (const [w, h] of SIZES) {
   });
 }
 
+test('the solve card shows where the user is: after Refine in the editor and after a reload that re-solves', async ({ page }) => {
+  await openApp(page);
+  const card = page.locator('#hud .solve-card');
+  // A slow method, cancelled at once: the kept path stays the Newton one.
+  await setControl(page, '#method', 'gradient');
+  await expect(card).toBeVisible();
+  await page.click('#hud-cancel');
+  await expect(card).toBeHidden();
+  // Refine in the editor: the card over the preview, with the ladder and Cancel.
+  await page.click('[data-mode=edit]');
+  await page.click('[data-act=refine]');
+  await expect(card).toBeVisible();
+  await expect(card).toContainText('iteration', { timeout: 10_000 });
+  await expect(card.locator('.ladder span')).not.toHaveCount(0);
+  await expect(card.locator('#hud-cancel')).toBeInViewport({ ratio: 1 });
+  await page.screenshot({ path: `${ARTIFACTS}/ux/solving-refine.png` });
+  await page.click('#hud-cancel');
+  await expect(card).toBeHidden();
+  // A reload: the kept path was solved with other inputs (Newton, unrefined), so it solves again, on screen.
+  await page.reload();
+  await expect(card).toBeVisible({ timeout: 10_000 });
+  await expect(card).toContainText('iteration', { timeout: 10_000 });
+  await expect(card).toBeInViewport({ ratio: 1 });
+  await page.screenshot({ path: `${ARTIFACTS}/ux/solving-reload.png` });
+  await page.click('#hud-cancel');
+  await expect(card).toBeHidden();
+  await expect(page.locator('#status')).toContainText('cancelled');
+});
+
 const BAR = JSON.parse(readFileSync(new URL('../web/demos/bar-arch.json', import.meta.url), 'utf8')) as {
   quads: number[][];
   keys: number[][][];

@@ -15,7 +15,11 @@ describe('one error type', () => {
   });
 
   it('a worker error reply (a plain object) and anything else', () => {
-    expect(coreError({ type: 'error', id: 1, message: 'bad', code: 'bad-pin', node: 4 }).toJSON()).toEqual({ message: 'bad', code: 'bad-pin', node: 4 });
+    expect(coreError({ type: 'error', id: 1, message: 'bad', code: 'bad-pin', node: 4 }).toJSON()).toEqual({
+      message: 'bad',
+      code: 'bad-pin',
+      node: 4,
+    });
     expect(coreError('boom').code).toBe('internal');
     expect(coreError(new Error('x'), 'bad-file').code).toBe('bad-file');
     expect(errorText(coreError(thrownWith('too-large')))).toBe('big (too-large)');

@@ -49,7 +49,12 @@ export class FakeSolver implements SolverPort {
 }
 
 /** A 2D path of `nFrames` frames over `nNodes` nodes whose coordinates are `fill(frame, value index)`. */
-export function path2d(nNodes: number, nFrames: number, fill: (f: number, j: number) => number = (f, j) => f * 100 + j, kind: PathResult['kind'] = 'solve'): PathResult {
+export function path2d(
+  nNodes: number,
+  nFrames: number,
+  fill: (f: number, j: number) => number = (f, j) => f * 100 + j,
+  kind: PathResult['kind'] = 'solve',
+): PathResult {
   const frames = new Float64Array(nFrames * nNodes * 2);
   for (let f = 0; f < nFrames; f++) for (let j = 0; j < 2 * nNodes; j++) frames[f * 2 * nNodes + j] = fill(f, j);
   return {

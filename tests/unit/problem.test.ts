@@ -1,5 +1,13 @@
 import { describe, expect, it } from 'vitest';
-import { ProblemFormatError, cloneProblem, flatten, parseProblem, problemFromJson, problemText, problemToJson } from '../../web/solver/problem';
+import {
+  ProblemFormatError,
+  cloneProblem,
+  flatten,
+  parseProblem,
+  problemFromJson,
+  problemText,
+  problemToJson,
+} from '../../web/solver/problem';
 import { Problem3Error, keyFlat, parseProblem3, problem3ToJson, toProblemText } from '../../web/view3d/problem3';
 import { readFileSync } from 'node:fs';
 
@@ -42,9 +50,20 @@ describe('2D problem files', () => {
     expect([...f.quads]).toEqual([0, 1, 2, 3]);
     expect([...f.keys]).toEqual([0, 0, 1, 0, 1, 1, 0, 1, 0, 0, 2, 0, 2, 1, 0, 1]);
     expect(f.nKeys).toBe(2);
-    expect(JSON.parse(f.optionsJson)).toEqual({ young: 2, poisson: 0.25, steps: 4, method: 'newton', init: 'arap', pins: [0], energy: 'symmetric' });
+    expect(JSON.parse(f.optionsJson)).toEqual({
+      young: 2,
+      poisson: 0.25,
+      steps: 4,
+      method: 'newton',
+      init: 'arap',
+      pins: [0],
+      energy: 'symmetric',
+    });
     // The options' energy overrides the problem's.
-    expect(JSON.parse(flatten(p, { method: 'lbfgs', init: 'linear', energy: 'paper' }).optionsJson)).toMatchObject({ steps: 8, energy: 'paper' });
+    expect(JSON.parse(flatten(p, { method: 'lbfgs', init: 'linear', energy: 'paper' }).optionsJson)).toMatchObject({
+      steps: 8,
+      energy: 'paper',
+    });
     const t = problemText(p, { method: 'newton', init: 'linear', steps: 2 });
     expect(JSON.parse(t.text)).toMatchObject({ format: 'actual-morph/problem', version: 1, energy: 'symmetric', pins: [0] });
     expect(JSON.parse(t.optionsJson)).toEqual({ steps: 2, method: 'newton', init: 'linear', energy: 'symmetric' });
@@ -99,6 +118,8 @@ describe('3D problem files', () => {
   it('errors name the key and node', () => {
     expect(() => parseProblem3(JSON.stringify({ ...shell, dim: 2 }))).toThrow(Problem3Error);
     expect(() => parseProblem3(JSON.stringify({ ...shell, quads: [[0, 1, 2, 9]] }))).toThrow(/refers to node 9/);
-    expect(() => parseProblem3(JSON.stringify({ ...shell, keys: [shell.keys[0], shell.keys[1]!.slice(0, 3)] }))).toThrow(/key 1 has 3 nodes/);
+    expect(() => parseProblem3(JSON.stringify({ ...shell, keys: [shell.keys[0], shell.keys[1]!.slice(0, 3)] }))).toThrow(
+      /key 1 has 3 nodes/,
+    );
   });
 });

@@ -36,7 +36,8 @@ function input(p: Problem = square(), init: 'linear' | 'arap' = 'linear'): Extra
 /** Every event of the session, in order. */
 function record(s: MorphSession) {
   const log: { type: keyof SessionEvents; value: unknown }[] = [];
-  for (const t of ['start', 'progress', 'level', 'path', 'error', 'cancelled', 'state'] as const) s.on(t, (v) => log.push({ type: t, value: v }));
+  for (const t of ['start', 'progress', 'level', 'path', 'error', 'cancelled', 'state'] as const)
+    s.on(t, (v) => log.push({ type: t, value: v }));
   return log;
 }
 

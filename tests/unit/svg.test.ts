@@ -21,7 +21,9 @@ describe('shapePathData', () => {
   it('rect, rounded rect, circle, ellipse, polygon, line', () => {
     expect(shapePathData(el('rect', { x: '1', y: '2', width: '3', height: '4' }))).toBe('M1 2H4V6H1Z');
     // rx alone sets ry too; each is clamped to half its side (SVG 2): a 4 × 2 pill.
-    expect(shapePathData(el('rect', { width: '4', height: '2', rx: '5' }))).toBe('M2 0H2A2 1 0 0 1 4 1V1A2 1 0 0 1 2 2H2A2 1 0 0 1 0 1V1A2 1 0 0 1 2 0Z');
+    expect(shapePathData(el('rect', { width: '4', height: '2', rx: '5' }))).toBe(
+      'M2 0H2A2 1 0 0 1 4 1V1A2 1 0 0 1 2 2H2A2 1 0 0 1 0 1V1A2 1 0 0 1 2 0Z',
+    );
     expect(shapePathData(el('rect', { width: '4', height: '4', rx: '1', ry: '0' }))).toBe('M0 0H4V4H0Z');
     expect(shapePathData(el('circle', { cx: '1', cy: '1', r: '2' }))).toBe('M3 1A2 2 0 1 1 -1 1A2 2 0 1 1 3 1Z');
     expect(shapePathData(el('ellipse', { rx: '2', ry: '1' }))).toBe('M2 0A2 1 0 1 1 -2 0A2 1 0 1 1 2 0Z');

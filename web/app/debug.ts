@@ -46,7 +46,10 @@ declare global {
 }
 
 /** Install the hook; `live` reads and sets the session's warm-start switch. */
-export function installDebug(actions: Pick<MorphDebug, 'workerStarts' | 'crashWorker' | 'editor' | 'pageXY'>, live: { get: () => boolean; set: (v: boolean) => void }): MorphDebug {
+export function installDebug(
+  actions: Pick<MorphDebug, 'workerStarts' | 'crashWorker' | 'editor' | 'pageXY'>,
+  live: { get: () => boolean; set: (v: boolean) => void },
+): MorphDebug {
   const debug = {
     result: null,
     problem: null,

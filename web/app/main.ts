@@ -360,7 +360,8 @@ async function updateCompare(): Promise<void> {
   let other: PathResult | undefined;
   if (($('#compare-other') as HTMLInputElement).checked) {
     // Not while a full solve runs (a solve would replace it): that solve redraws compare.
-    other = (await session.path('other').catch((e: SolverError) => void banner(`the other-energy path failed: ${errorText(e)}`))) ?? undefined;
+    other =
+      (await session.path('other').catch((e: SolverError) => void banner(`the other-energy path failed: ${errorText(e)}`))) ?? undefined;
   }
   if (shown !== s) return;
   compare.show({ quads: s.quads, source: s.source }, { solve: s.result, linear: lin, arap, other }, pb.frame, (r) => {

@@ -172,7 +172,10 @@ export class MorphSession extends Emitter<SessionEvents> {
     this.lastProgress = null;
     const steps = stepsOf(input);
     const start = opts.warm ? this.warmStartFor(input, steps) : undefined;
-    const ladder = start || (input.kind === 'plane' && input.options.init === 'arap') ? [steps * (keysOf(input) - 1) + 1] : ladderFrames(steps, keysOf(input));
+    const ladder =
+      start || (input.kind === 'plane' && input.options.init === 'arap')
+        ? [steps * (keysOf(input) - 1) + 1]
+        : ladderFrames(steps, keysOf(input));
     this.setSolving(gen);
     this.emit('start', { input, ladder });
     for (const which of opts.baselines ?? []) void this.ensure(which === 'linear' ? 'linear' : 'arap', input).catch(() => undefined);
@@ -371,7 +374,11 @@ export class MorphSession extends Emitter<SessionEvents> {
         if (input.kind === 'text') return Promise.reject(new SolverError('no other energy for a file text', 'bad-option'));
         const mine = input.options.energy ?? (input.kind === 'plane' ? input.problem.energy : undefined) ?? 'paper';
         const energy = mine === 'symmetric' ? 'paper' : 'symmetric';
-        p = this.solver.run(input.kind === 'plane' ? { ...input, options: { ...input.options, energy } } : { ...input, options: { ...input.options, energy } });
+        p = this.solver.run(
+          input.kind === 'plane'
+            ? { ...input, options: { ...input.options, energy } }
+            : { ...input, options: { ...input.options, energy } },
+        );
       } else p = this.solver.baselineOf(input, kind);
       this.keep(key, p);
       p.then(
@@ -407,7 +414,8 @@ export class MorphSession extends Emitter<SessionEvents> {
   private warmStartFor(input: SolveInput, steps: number): Float64Array | undefined {
     const s = this.shown;
     if (!s || s.preview || s.result.kind !== 'solve' || s.input.kind !== input.kind) return undefined;
-    if (input.kind === 'plane' && s.input.kind === 'plane') return warmStart({ ...s.result, problem: s.input.problem }, input.problem, steps);
+    if (input.kind === 'plane' && s.input.kind === 'plane')
+      return warmStart({ ...s.result, problem: s.input.problem }, input.problem, steps);
     if (input.kind === 'shell' && s.input.kind === 'shell' && s.result.directors) {
       // Same problem only (keys and directors unchanged): a new step count.
       if (JSON.stringify(problem3ToJson(s.input.problem)) !== JSON.stringify(problem3ToJson(input.problem))) return undefined;

@@ -123,11 +123,17 @@ export interface FlatProblem {
 /** The arrays and options JSON of the wasm API. */
 export function flatten(p: Problem, opts: SolveOptions): FlatProblem {
   const quads = new Uint32Array(p.quads.length * 4);
-  p.quads.forEach((q, i) => quads.set(q, 4 * i));
+  p.quads.forEach((q, i) => {
+    quads.set(q, 4 * i);
+  });
   const nNodes = p.keys[0]?.length ?? 0;
   const keys = new Float64Array(p.keys.length * nNodes * 2);
   let j = 0;
-  for (const key of p.keys) for (const [x, y] of key) (keys[j++] = x), (keys[j++] = y);
+  for (const key of p.keys)
+    for (const [x, y] of key) {
+      keys[j++] = x;
+      keys[j++] = y;
+    }
   const optionsJson = JSON.stringify({
     young: p.material.young,
     poisson: p.material.poisson,

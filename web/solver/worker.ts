@@ -185,7 +185,8 @@ function handle(req: Request): void {
     }
     case 'export': {
       const r = kept.get(req.of);
-      if (!r) throw Object.assign(new Error('the worker no longer holds this path: solve it again to export it'), { code: 'export-unavailable' });
+      if (!r)
+        throw Object.assign(new Error('the worker no longer holds this path: solve it again to export it'), { code: 'export-unavailable' });
       post({ type: 'path', id: req.id, json: r.pathJson() });
       return;
     }

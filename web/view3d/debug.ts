@@ -12,6 +12,8 @@ export interface View3dDebug {
   frame: number;
   nFrames: number;
   energy: number | null;
+  /** The last solve's start: `linear` (the ladder) or `given` (a warm start from the solved path). */
+  init: string | null;
   linearEnergy: number | null;
   invertedCount: number | null;
   nQuads: number;

@@ -68,6 +68,7 @@ const debug: View3dDebug = {
   frame: 0,
   nFrames: 0,
   energy: null,
+  init: null,
   linearEnergy: null,
   invertedCount: null,
   nQuads: 0,
@@ -122,7 +123,6 @@ let solveGen = 0;
 let pickedFor: Loaded | null = null;
 let bannerTimer: ReturnType<typeof setTimeout> | null = null;
 
-
 // ---- elements ----
 const showDetail = $<HTMLInputElement>('#show-detail');
 const showMesh = $<HTMLInputElement>('#show-mesh');
@@ -176,7 +176,10 @@ function quadsOf(p: Problem3): Uint32Array {
 const quadCache = new WeakMap<Problem3, Uint32Array>();
 function quadArray(p: Problem3): Uint32Array {
   let q = quadCache.get(p);
-  if (!q) quadCache.set(p, (q = quadsOf(p)));
+  if (!q) {
+    q = quadsOf(p);
+    quadCache.set(p, q);
+  }
   return q;
 }
 
@@ -264,10 +267,10 @@ function fitCamera(): void {
   if (!loaded) return;
   const box = new THREE.Box3();
   const pts: ArrayLike<number>[] = [];
-  loaded.problem?.keys.forEach((k) => pts.push(k.flat()));
+  for (const k of loaded.problem?.keys ?? []) pts.push(k.flat());
   // A picked mesh may cover a small part of the surfaces: frame the mesh then.
-  if (loaded.id !== 'picked' || !loaded.problem) loaded.surfaces.forEach((s) => s && pts.push(s.positions));
-  pts.forEach((p) => boxOf(p, box));
+  if (loaded.id !== 'picked' || !loaded.problem) for (const s of loaded.surfaces) if (s) pts.push(s.positions);
+  for (const p of pts) boxOf(p, box);
   if (box.isEmpty()) return;
   vSolve.fit(box, up, pts);
   vLinear.copyCamera(vSolve);
@@ -276,8 +279,8 @@ function fitCamera(): void {
 /** The up axis: the normal of a flat key (the disk), else +y. */
 function upAxis(l: Loaded): THREE.Vector3 {
   const boxes: THREE.Box3[] = [];
-  l.problem?.keys.forEach((k) => boxes.push(boxOf(k.flat())));
-  l.surfaces.forEach((s) => s && boxes.push(boxOf(s.positions)));
+  for (const k of l.problem?.keys ?? []) boxes.push(boxOf(k.flat()));
+  for (const s of l.surfaces) if (s) boxes.push(boxOf(s.positions));
   for (const b of boxes) {
     const s = b.getSize(new THREE.Vector3()).toArray();
     const max = Math.max(...s);
@@ -289,7 +292,15 @@ function upAxis(l: Loaded): THREE.Vector3 {
 
 // ---- metrics ----
 function metrics(): void {
-  renderMetrics(solved && { ...solved, inverted: debug.invertedCount ?? 0, workerMs: debug.timings.solveWorkerMs, fineTriangles: detailTris && detailTris.length / 3 }, loaded?.problem ?? null);
+  renderMetrics(
+    solved && {
+      ...solved,
+      inverted: debug.invertedCount ?? 0,
+      workerMs: debug.timings.solveWorkerMs,
+      fineTriangles: detailTris && detailTris.length / 3,
+    },
+    loaded?.problem ?? null,
+  );
 }
 
 function detailNote(text: string): void {
@@ -550,6 +561,7 @@ async function solve(): Promise<void> {
     for (let i = 0; i < r.inverted.length; i++) inv += r.inverted[i]!;
     solved = { problem, result: r, linear: lin && lin.dim === 3 ? lin : null, detail: null, steps };
     debug.energy = r.energy;
+    debug.init = r.report.init;
     debug.linearEnergy = solved.linear?.energy ?? null;
     debug.invertedCount = inv;
     debug.nQuads = r.nQuads;
@@ -600,7 +612,7 @@ function buildDetail(problem: Problem3, l: Loaded): NonNullable<Loaded['detail']
 function setMode(m: Mode): void {
   mode = m;
   document.body.dataset.mode = m;
-  document.querySelectorAll<HTMLButtonElement>('[data-mode]').forEach((b) => b.setAttribute('aria-pressed', String(b.dataset.mode === m)));
+  for (const b of document.querySelectorAll<HTMLButtonElement>('[data-mode]')) b.setAttribute('aria-pressed', String(b.dataset.mode === m));
   $('#views').hidden = m === 'pick';
   $('#view-linear').hidden = m !== 'compare';
   $('#pick').hidden = m !== 'pick';
@@ -651,14 +663,14 @@ $('#pick-solve').addEventListener('click', () => {
 
 // ---- controls ----
 function markDemo(id: string | null): void {
-  document.querySelectorAll<HTMLButtonElement>('[data-demo]').forEach((b) => b.setAttribute('aria-pressed', String(b.dataset.demo === id)));
+  for (const b of document.querySelectorAll<HTMLButtonElement>('[data-demo]'))
+    b.setAttribute('aria-pressed', String(b.dataset.demo === id));
 }
 
 demoButtons($('#demos'), DEMOS, (d) => void loadDemo(d));
 
-document
-  .querySelectorAll<HTMLButtonElement>('[data-mode]')
-  .forEach((b) => b.addEventListener('click', () => setMode(b.dataset.mode as Mode)));
+for (const b of document.querySelectorAll<HTMLButtonElement>('[data-mode]'))
+  b.addEventListener('click', () => setMode(b.dataset.mode as Mode));
 showDetail.addEventListener('change', () => drawFrame(pb.frame));
 showMesh.addEventListener('change', () => drawFrame(pb.frame));
 solveBtn.addEventListener('click', () => void solve());
@@ -667,7 +679,10 @@ stepsSel.addEventListener('change', () => void solve());
 function cancelled(): void {
   solveGen++;
   setLoading(null);
-  if (!preview) return setStatus('Cancelled.', 'idle');
+  if (!preview) {
+    setStatus('Cancelled.', 'idle');
+    return;
+  }
   preview.cancelled = true;
   syncPreviewDebug();
   const text = `Cancelled. Shown: the unfinished coarse path of ${previewLabel(preview)}, not the solved morph.`;
@@ -697,19 +712,21 @@ fileInput.addEventListener('change', () => {
  */
 const PREVIEW_DRAW_MS = 80;
 let lastDraw = 0;
-let drawTimer: ReturnType<typeof setTimeout> | null = null;
+let drawPending = false;
 pb.onFrame = (f) => {
   if (!preview || preview.cancelled || !session.solving) return drawFrame(f);
   const wait = PREVIEW_DRAW_MS - (performance.now() - lastDraw);
   if (wait <= 0) {
     lastDraw = performance.now();
     drawFrame(f);
-  } else
-    drawTimer ??= setTimeout(() => {
-      drawTimer = null;
+  } else if (!drawPending) {
+    drawPending = true;
+    setTimeout(() => {
+      drawPending = false;
       lastDraw = performance.now();
       drawFrame(pb.frame);
     }, wait);
+  }
 };
 pb.onState = () => {
   playBtn.textContent = pb.playing ? '❚❚' : '▶';

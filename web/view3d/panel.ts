@@ -6,7 +6,13 @@ import { nNodes, type Problem3 } from './problem3';
 
 /** The panel's metrics, report and notes for a solved path (or the loaded problem's size). */
 export function renderMetrics(
-  solved: { result: PathResult; linear: PathResult | null; inverted: number; workerMs: number | undefined; fineTriangles: number | null } | null,
+  solved: {
+    result: PathResult;
+    linear: PathResult | null;
+    inverted: number;
+    workerMs: number | undefined;
+    fineTriangles: number | null;
+  } | null,
   problem: Problem3 | null,
 ): void {
   const rows: [string, string][] = [];

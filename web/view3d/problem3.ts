@@ -99,7 +99,10 @@ export function nNodes(p: Problem3): number {
 }
 
 /** The problem as the core's `solveProblem(text, options)` takes it; `opts.steps` overrides the file's. */
-export function toProblemText(p: Problem3, opts: { steps?: number; method?: string; energy?: string } = {}): { text: string; optionsJson: string } {
+export function toProblemText(
+  p: Problem3,
+  opts: { steps?: number; method?: string; energy?: string } = {},
+): { text: string; optionsJson: string } {
   const o: Record<string, unknown> = { steps: opts.steps ?? p.steps, method: opts.method ?? 'newton', init: 'linear' };
   if (opts.energy) o.energy = opts.energy;
   return { text: JSON.stringify(problem3ToJson(p)), optionsJson: JSON.stringify(o) };
@@ -109,6 +112,8 @@ export function toProblemText(p: Problem3, opts: { steps?: number; method?: stri
 export function keyFlat(p: Problem3, k: number): Float64Array {
   const key = p.keys[k]!;
   const out = new Float64Array(key.length * 3);
-  key.forEach((v, i) => out.set(v, 3 * i));
+  key.forEach((v, i) => {
+    out.set(v, 3 * i);
+  });
   return out;
 }

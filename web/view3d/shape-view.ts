@@ -1,4 +1,5 @@
 // What one 3D viewport draws: the coarse shell patches and, when there is one, a fine surface.
+import type * as THREE from 'three';
 import { FineMesh, PatchMesh } from './meshes';
 import type { Viewport } from './viewport';
 
@@ -13,9 +14,14 @@ class ShapeView {
     private readonly style: () => { detail: boolean; mesh: boolean },
   ) {}
 
+  private drop(o: THREE.Object3D, owner: { dispose(): void }): void {
+    this.vp.root.remove(o);
+    owner.dispose();
+  }
+
   reset(): void {
-    if (this.patch) this.vp.root.remove(this.patch.group), this.patch.dispose();
-    if (this.fine) this.vp.root.remove(this.fine.mesh), this.fine.dispose();
+    if (this.patch) this.drop(this.patch.group, this.patch);
+    if (this.fine) this.drop(this.fine.mesh, this.fine);
     this.patch = null;
     this.fine = null;
     this.fineTris = null;
@@ -30,14 +36,14 @@ class ShapeView {
     fine: { tris: Uint32Array; pos: ArrayLike<number> } | null,
   ): void {
     if (!this.patch || this.patch.nodes.geometry.getAttribute('position').count !== n || this.patch.quads !== quads) {
-      if (this.patch) this.vp.root.remove(this.patch.group), this.patch.dispose();
+      if (this.patch) this.drop(this.patch.group, this.patch);
       this.patch = new PatchMesh(quads, n);
       this.vp.root.add(this.patch.group);
     }
     this.patch.update(x, offset);
     if (fine) {
       if (!this.fine || this.fineTris !== fine.tris) {
-        if (this.fine) this.vp.root.remove(this.fine.mesh), this.fine.dispose();
+        if (this.fine) this.drop(this.fine.mesh, this.fine);
         this.fine = new FineMesh(fine.tris, fine.pos.length / 3);
         this.fineTris = fine.tris;
         this.vp.root.add(this.fine.mesh);

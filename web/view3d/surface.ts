@@ -32,7 +32,6 @@ export function formatOf(name: string): SurfaceFormat | null {
   return m ? (m[1]!.toLowerCase() as SurfaceFormat) : null;
 }
 
-
 /**
  * The elevation maps of every key's fine surface over the shell patches. `keyPositions`
  * and `keyDirectors` are nKeys × nNodes × 3.
@@ -47,7 +46,10 @@ export function buildDetail(
 ): SurfaceDetail {
   let nv = 0;
   let nt = 0;
-  for (const s of surfaces) (nv += s.positions.length), (nt += s.triangles.length);
+  for (const s of surfaces) {
+    nv += s.positions.length;
+    nt += s.triangles.length;
+  }
   const pos = new Float64Array(nv);
   const tri = new Uint32Array(nt);
   const vc = new Uint32Array(surfaces.length);

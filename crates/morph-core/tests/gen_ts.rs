@@ -110,7 +110,9 @@ fn generate() -> String {
     for c in &codes {
         let _ = writeln!(out, "  '{c}',");
     }
-    out.push_str("] as const;\n\n/** A code the core can throw. */\nexport type ErrorCode = (typeof ERROR_CODES)[number];\n");
+    out.push_str(
+        "] as const;\n\n/** A code the core can throw. */\nexport type ErrorCode = (typeof ERROR_CODES)[number];\n",
+    );
     out
 }
 
