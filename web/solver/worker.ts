@@ -1,6 +1,7 @@
 // The solver worker: owns the wasm module (loaded through web/session/wasm.ts). Runs as a
-// module worker. One solve request for 2D and 3D: a ladder solve goes through the core's
-// `solveProblem` (with level previews when asked), a warm start through `solveFrom`. The
+// module worker. One solve request for 2D and 3D: a warm start goes through the core's
+// `solveFrom`, a 2D problem without previews through `solve` (its arrays), and the rest
+// through `solveProblem` (the file text, with level previews when asked). The
 // last few results stay in the worker so that their path file is made on request only.
 import type * as Core from '../pkg/morph_core.js';
 import { coreError } from '../session/errors';
@@ -161,6 +162,11 @@ function solve(req: Extract<Request, { type: 'solve' }>): Core.MorphResult {
     return core.solveFrom(f.quads, f.keys, f.nKeys, f.optionsJson, start, progress);
   }
   if (start) throw Object.assign(new Error('a warm start needs a plane or shell problem, not a file text'), { code: 'bad-option' });
+  // A 2D problem without previews: the arrays (no text round trip).
+  if (input.kind === 'plane' && !req.previews) {
+    const f = flatten(input.problem, input.options);
+    return core.solve(f.quads, f.keys, f.nKeys, f.optionsJson, progress);
+  }
   const t = textOf(input);
   return core.solveProblem(t.text, t.optionsJson, progress, req.previews ? levelPoster(req.id) : null);
 }
@@ -177,9 +183,15 @@ function handle(req: Request): void {
       return;
     }
     case 'baseline': {
-      const t = textOf(req.input);
       const t0 = performance.now();
-      const r = core.baselineProblem(t.text, t.optionsJson, req.which);
+      let r: Core.MorphResult;
+      if (req.input.kind === 'plane') {
+        const f = flatten(req.input.problem, req.input.options);
+        r = core.baseline(f.quads, f.keys, f.nKeys, f.optionsJson, req.which);
+      } else {
+        const t = textOf(req.input);
+        r = core.baselineProblem(t.text, t.optionsJson, req.which);
+      }
       sendResult(req.id, collect(req.id, r, req.which, performance.now() - t0));
       return;
     }
