@@ -412,17 +412,27 @@ test('errors: a bad problem file and a bad surface file are named; cancel stops 
 test('a smaller step count starts from the solved path: one Newton level, the ladder’s optimum', async ({ page }) => {
   test.setTimeout(90_000);
   const problems = watchProblems(page);
-  await page.goto('/view3d.html?demo=vase&steps=4');
-  await solved3(page);
-  const ladder = await page.evaluate(() => ({ energy: window.__view3d.energy!, init: window.__view3d.init }));
-  expect(ladder.init).toBe('linear');
   await page.goto('/view3d.html?demo=vase&steps=8');
   await solved3(page);
-  await page.locator('#steps').selectOption('4');
+  const ladder = await page.evaluate(() => ({
+    energy: window.__view3d.energy!,
+    init: window.__view3d.init,
+    ms: window.__view3d.timings.solveWorkerMs,
+  }));
+  expect(ladder.init).toBe('linear');
+  await page.goto('/view3d.html?demo=vase&steps=16');
+  await solved3(page);
+  await page.locator('#steps').selectOption('8');
   await solved3(page, 2);
-  const warm = await page.evaluate(() => ({ energy: window.__view3d.energy!, init: window.__view3d.init, nFrames: window.__view3d.nFrames }));
+  const warm = await page.evaluate(() => ({
+    energy: window.__view3d.energy!,
+    init: window.__view3d.init,
+    nFrames: window.__view3d.nFrames,
+    ms: window.__view3d.timings.solveWorkerMs,
+  }));
+  recordTiming('view3d: vase at 8 steps, worker ms: ladder vs warm start from the 16-step path', [ladder.ms, warm.ms]);
   expect(warm.init).toBe('given');
-  expect(warm.nFrames).toBe(5);
+  expect(warm.nFrames).toBe(9);
   expect(Math.abs(warm.energy - ladder.energy) / ladder.energy).toBeLessThan(1e-6);
   await expect(page.locator('#status')).toHaveAttribute('data-state', 'ready');
   expectNoProblems(problems);
