@@ -134,6 +134,8 @@ export class MorphSession extends Emitter<SessionEvents> {
   shown: Shown | null = null;
   /** The latest ladder level of the solve in flight, or the one kept after Cancel. */
   preview: Preview | null = null;
+  /** The last progress of the solve in flight (null before the first). */
+  progress: ProgressInfo | null = null;
   /** The last error (cleared by the next solve that succeeds). */
   error: SolverError | null = null;
   /** Warm-start live solves from the path on screen (tests turn it off to compare). */
@@ -142,7 +144,6 @@ export class MorphSession extends Emitter<SessionEvents> {
   private solvingGen: number | null = null;
   private liveBusy = false;
   private livePending: { input: SolveInput; steps: number } | null = null;
-  private lastProgress: ProgressInfo | null = null;
   private readonly paths = new Map<string, Promise<PathResult>>();
   /** How each path was made, to make it again when its path file is asked for after a worker restart. */
   private readonly made = new WeakMap<PathResult, { input: SolveInput; start?: Float64Array }>();
@@ -169,7 +170,7 @@ export class MorphSession extends Emitter<SessionEvents> {
     const gen = ++this.gen;
     this.livePending = null;
     this.preview = null;
-    this.lastProgress = null;
+    this.progress = null;
     const steps = stepsOf(input);
     const start = opts.warm ? this.warmStartFor(input, steps) : undefined;
     const ladder =
@@ -191,7 +192,7 @@ export class MorphSession extends Emitter<SessionEvents> {
         const run: RunOptions = {
           onProgress: (p) => {
             if (gen !== this.gen) return;
-            this.lastProgress = p;
+            this.progress = p;
             this.emit('progress', { ...p, ladder });
           },
         };
@@ -199,7 +200,7 @@ export class MorphSession extends Emitter<SessionEvents> {
           run.onLevel = (l) => {
             if (gen !== this.gen) return;
             levelsSeen++;
-            this.preview = { ...l, input, level: levelsSeen, nLevels: this.lastProgress?.nLevels ?? 0, cancelled: false };
+            this.preview = { ...l, input, level: levelsSeen, nLevels: this.progress?.nLevels ?? 0, cancelled: false };
             this.emit('level', this.preview);
           };
         if (start) run.start = start;
@@ -302,6 +303,7 @@ export class MorphSession extends Emitter<SessionEvents> {
     this.setSolving(null);
     this.shown = null;
     this.preview = null;
+    this.progress = null;
     this.error = null;
     this.livePending = null;
   }

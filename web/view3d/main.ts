@@ -10,18 +10,19 @@ import { bindKeys } from '../playback/keyboard';
 import { SolverError, coreError } from '../session/errors';
 import { MorphSession, type Preview as LevelPreview } from '../session/session';
 import { SolverClient } from '../solver/client';
-import type { PathResult, ProgressInfo, SolveInput } from '../solver/protocol';
+import type { PathResult, SolveInput } from '../solver/protocol';
 import { demoButtons } from '../ui/demo-buttons';
 import { download } from '../ui/files';
 import { drawStepPlot, fmt } from '../ui/plots';
 import { boxOf } from './meshes';
 import type { View3dDebug } from './debug';
 import { DEMOS, type Demo3 } from './demos';
+import { fetchDemo, parseNamed, readFiles } from './load';
 import { elevationMaps, type ElevationMaps } from './elevation';
 import { renderMetrics } from './panel';
 import { ShapeView } from './shape-view';
 import { Picker } from './picker';
-import { Problem3Error, keyFlat, nNodes, parseProblem3, problem3ToJson, type Problem3, type Vec3 } from './problem3';
+import { Problem3Error, keyFlat, nNodes, problem3ToJson, type Problem3, type Vec3 } from './problem3';
 import * as S from './surface';
 import { Viewport } from './viewport';
 
@@ -114,8 +115,6 @@ let mode: Mode = 'view';
 let loaded: Loaded | null = null;
 let solved: Solved | null = null;
 let preview: Preview | null = null;
-/** The solve in flight: its last progress. */
-let lastProgress: ProgressInfo | null = null;
 let keyShown: number | null = null;
 let up = new THREE.Vector3(0, 1, 0);
 let loadGen = 0;
@@ -308,12 +307,6 @@ function detailNote(text: string): void {
 }
 
 // ---- loading ----
-async function fetchOk(url: string): Promise<Response> {
-  const r = await fetch(url);
-  if (!r.ok) throw new Error(`${url}: HTTP ${r.status}`);
-  return r;
-}
-
 async function loadDemo(d: Demo3): Promise<void> {
   const gen = ++loadGen;
   const t0 = performance.now();
@@ -321,34 +314,12 @@ async function loadDemo(d: Demo3): Promise<void> {
   setLoading(`Loading ${d.label}…`);
   setStatus('Loading…', 'loading');
   try {
-    const [text, ...bufs] = await Promise.all([
-      fetchOk(d.problemUrl).then((r) => r.text()),
-      ...d.surfaces.map((s) => fetchOk(s.url).then((r) => r.arrayBuffer())),
-    ]);
-    if (gen !== loadGen) return;
-    let problem: Problem3;
-    try {
-      problem = parseProblem3(text);
-    } catch (e) {
-      throw new Problem3Error(`${d.id}.json: ${e instanceof Error ? e.message : String(e)}`);
-    }
-    const surfaces = await Promise.all(bufs.map((b, i) => parseNamed(new Uint8Array(b), d.surfaces[i]!.name, d.surfaces[i]!.format)));
+    const f = await fetchDemo(d, (bytes, name, format) => parseNamed(client, bytes, name, format));
     if (gen !== loadGen) return;
     debug.timings.loadMs = performance.now() - t0;
-    await setLoaded({ id: d.id, label: d.label, problem, surfaces, names: d.surfaces.map((s) => s.name) });
+    await setLoaded({ id: d.id, label: d.label, ...f });
   } catch (e) {
     if (gen === loadGen) fail(`Could not load ${d.label}`, e);
-  }
-}
-
-/** Parse a surface file in the solver worker (never on the page's thread). */
-async function parseNamed(bytes: Uint8Array, name: string, format: S.SurfaceFormat): Promise<S.Mesh3> {
-  try {
-    return await client.parseSurface(bytes, format);
-  } catch (e) {
-    // Keep the core's code (malformed-surface, empty-surface, …); the name says which file.
-    const err = coreError(e, 'bad-surface');
-    throw new SolverError(`${name}: ${err.message}`, err.code);
   }
 }
 
@@ -356,30 +327,11 @@ async function openFiles(files: File[]): Promise<void> {
   const gen = ++loadGen;
   markDemo(null);
   try {
-    const json = files.filter((f) => /\.json$/i.test(f.name));
-    const surf = files.filter((f) => S.formatOf(f.name)).sort((a, b) => a.name.localeCompare(b.name, undefined, { numeric: true }));
-    const other = files.filter((f) => !json.includes(f) && !surf.includes(f));
-    if (other.length) throw new Problem3Error(`${other[0]!.name}: not a problem (.json) or a surface (.obj, .ply, .gltf, .glb)`);
-    if (json.length > 1) throw new Problem3Error('open one problem file (.json) at a time');
     setLoading('Reading the files…');
-    let problem: Problem3 | null = null;
-    if (json[0]) {
-      try {
-        problem = parseProblem3(await json[0].text());
-      } catch (e) {
-        throw new Problem3Error(`${json[0].name}: ${e instanceof Error ? e.message : String(e)}`);
-      }
-    }
-    const surfaces: S.Mesh3[] = [];
-    for (const f of surf) surfaces.push(await parseNamed(new Uint8Array(await f.arrayBuffer()), f.name, S.formatOf(f.name)!));
+    const f = await readFiles(files, (bytes, name, format) => parseNamed(client, bytes, name, format));
     if (gen !== loadGen) return;
-    if (problem && surfaces.length && surfaces.length !== problem.keys.length)
-      throw new Problem3Error(`${surfaces.length} surface files for ${problem.keys.length} keys: give one per key (or none)`);
-    if (!problem && surfaces.length !== 2)
-      throw new Problem3Error('give a 3D problem file, or two surfaces (key A and key B) to pick a mesh on');
-    const label = (json[0] ?? surf[0])!.name;
-    await setLoaded({ id: 'file', label, problem, surfaces, names: surf.map((f) => f.name) });
-    if (!problem) setMode('pick');
+    await setLoaded({ id: 'file', ...f });
+    if (!f.problem) setMode('pick');
   } catch (e) {
     if (gen === loadGen) fail('Could not open the files', e);
   }
@@ -454,7 +406,6 @@ function ladder(n: number, active: number): void {
 }
 
 session.on('progress', (p) => {
-  lastProgress = p;
   ladder(p.nLevels, p.level);
   const text = `Solving: level ${p.level + 1}/${p.nLevels}, ${p.frames} frames, iteration ${p.iteration}, U = ${fmt(p.energy, 4)}`;
   setStatus(text, 'solving');
@@ -467,7 +418,8 @@ function previewLabel(p: Preview): string {
 
 /** The pill over the view while a preview plays: which level it is, and what is being solved now. */
 function previewPill(p: Preview): string {
-  const next = lastProgress && lastProgress.level + 1 > p.level ? ` level ${lastProgress.level + 1}/${lastProgress.nLevels}` : '';
+  const q = session.progress;
+  const next = q && q.level + 1 > p.level ? ` level ${q.level + 1}/${q.nLevels}` : '';
   return `Preview: ${previewLabel(p)} — solving${next}…`;
 }
 
@@ -509,7 +461,6 @@ function setPathFrames(n: number): void {
 
 /** Drop the preview (the view goes back to the solved path, or the keys). */
 function clearPreview(): void {
-  lastProgress = null;
   if (!preview) return;
   preview = null;
   syncPreviewDebug();
