@@ -7,14 +7,22 @@ import './view3d.css';
 import * as THREE from 'three';
 import { Playback, type LoopMode } from '../playback/clock';
 import { bindKeys } from '../playback/keyboard';
-import { SolverClient, isSolverError } from '../solver/client';
-import type { LevelInfo, PathResult, ProgressInfo } from '../solver/protocol';
+import { SolverError, coreError } from '../session/errors';
+import { MorphSession, type Preview as LevelPreview } from '../session/session';
+import { SolverClient } from '../solver/client';
+import type { PathResult, SolveInput } from '../solver/protocol';
 import { demoButtons } from '../ui/demo-buttons';
 import { download } from '../ui/files';
-import { drawStepPlot, fmt, reportTable } from '../ui/plots';
-import { FineMesh, PatchMesh, boxOf } from './meshes';
-import { Picker, type Side } from './picker';
-import { Problem3Error, keyFlat, nNodes, parseProblem3, problem3ToJson, toProblemText, type Problem3, type Vec3 } from './problem3';
+import { drawStepPlot, fmt } from '../ui/plots';
+import { boxOf } from './meshes';
+import type { View3dDebug } from './debug';
+import { DEMOS, type Demo3 } from './demos';
+import { fetchDemo, parseNamed, readFiles } from './load';
+import { elevationMaps, type ElevationMaps } from './elevation';
+import { renderMetrics } from './panel';
+import { ShapeView } from './shape-view';
+import { Picker } from './picker';
+import { Problem3Error, keyFlat, nNodes, problem3ToJson, type Problem3, type Vec3 } from './problem3';
 import * as S from './surface';
 import { Viewport } from './viewport';
 
@@ -29,7 +37,7 @@ interface Loaded {
   surfaces: (S.Mesh3 | null)[];
   names: string[];
   /** The elevation maps, built after the first solve (they depend on the keys only); null model: they failed. */
-  detail?: { model: S.SurfaceDetail | null; tris: Uint32Array | null; note: string; banner?: string };
+  detail?: ElevationMaps;
 }
 
 interface Solved {
@@ -40,63 +48,10 @@ interface Solved {
   steps: number;
 }
 
-/**
- * The latest ladder level's path of the solve in flight (the core's `levelDone`), drawn
- * and played until the final result replaces it; kept, marked cancelled, after Cancel.
- */
-interface Preview {
+/** The session's latest ladder level (drawn and played until the result replaces it; kept, marked cancelled, after Cancel). */
+interface Preview extends LevelPreview {
   problem: Problem3;
-  /** Steps per key segment at this level. */
-  steps: number;
-  nFrames: number;
   nNodes: number;
-  frames: Float64Array;
-  directors: Float64Array;
-  energy: number;
-  /** 1-based level and the ladder's length (0: not known yet). */
-  level: number;
-  nLevels: number;
-  cancelled: boolean;
-}
-
-interface View3dDebug {
-  demo: string | null;
-  solves: number;
-  /** The preview on screen (a ladder level's path while solving, or after Cancel), or null. */
-  preview: { steps: number; nFrames: number; level: number; nLevels: number; energy: number; cancelled: boolean; fine: boolean } | null;
-  /** Ladder-level previews received since the page opened. */
-  previews: number;
-  frame: number;
-  nFrames: number;
-  energy: number | null;
-  linearEnergy: number | null;
-  invertedCount: number | null;
-  nQuads: number;
-  nNodes: number;
-  detail: boolean;
-  error: { code: string; message: string } | null;
-  timings: {
-    solveRoundTripMs?: number;
-    solveWorkerMs?: number;
-    linearWorkerMs?: number;
-    detailMs?: number;
-    surfaceAtMs?: number;
-    loadMs?: number;
-  };
-  /** Draw key k's input shape in the main view instead of the path (null: the path again). */
-  showKey: (k: number | null) => void;
-  pick: () => { nodes: number; quads: number[][]; corners: number[]; pending: boolean };
-  /** Client position of a world point in pick view A (0) or B (1). */
-  pickClient: (side: Side, p: Vec3) => [number, number];
-  /** A few vertices of key k's fine surface (every `every`-th), for tests. */
-  surfaceVertices: (k: number, every: number) => Vec3[];
-  renders: () => number;
-}
-
-declare global {
-  interface Window {
-    __view3d: View3dDebug;
-  }
 }
 
 const $ = <T extends HTMLElement = HTMLElement>(sel: string): T => {
@@ -104,37 +59,6 @@ const $ = <T extends HTMLElement = HTMLElement>(sel: string): T => {
   if (!el) throw new Error(`missing ${sel}`);
   return el;
 };
-
-// ---- demos: every web/demos/3d/<name>.json with its surfaces <name>-<k>.(obj|ply|gltf|glb) ----
-const FILES = import.meta.glob('../demos/3d/*', { query: '?url', import: 'default', eager: true }) as Record<string, string>;
-const LABELS: Record<string, { label: string; title: string; order: number }> = {
-  vase: {
-    label: 'Disk → vase',
-    title: 'The paper’s Fig. 6: a circular disk morphs into a vase (shell patches + elevation maps)',
-    order: 0,
-  },
-  heads: { label: 'Heads', title: 'The paper’s Fig. 5: one human head into another, on a cube-sphere shell mesh', order: 1 },
-};
-interface Demo3 {
-  id: string;
-  label: string;
-  title: string;
-  problemUrl: string;
-  surfaces: { url: string; name: string; format: S.SurfaceFormat }[];
-}
-const DEMOS: Demo3[] = Object.keys(FILES)
-  .map((p) => /\/([\w-]+)\.json$/.exec(p)?.[1])
-  .filter((id): id is string => !!id)
-  .map((id) => {
-    const surfaces = Object.keys(FILES)
-      .map((p) => ({ p, m: new RegExp(`/${id}-(\\d+)\\.(obj|ply|gltf|glb)$`, 'i').exec(p) }))
-      .filter((x) => x.m)
-      .sort((a, b) => Number(a.m![1]) - Number(b.m![1]))
-      .map((x) => ({ url: FILES[x.p]!, name: x.p.split('/').pop()!, format: x.m![2]!.toLowerCase() as S.SurfaceFormat }));
-    const l = LABELS[id] ?? { label: id, title: id, order: 9 };
-    return { id, label: l.label, title: l.title, problemUrl: FILES[`../demos/3d/${id}.json`]!, surfaces, order: l.order };
-  })
-  .sort((a, b) => a.order - b.order || a.id.localeCompare(b.id));
 
 // ---- page state ----
 const debug: View3dDebug = {
@@ -145,6 +69,7 @@ const debug: View3dDebug = {
   frame: 0,
   nFrames: 0,
   energy: null,
+  init: null,
   linearEnergy: null,
   invertedCount: null,
   nQuads: 0,
@@ -177,6 +102,7 @@ const debug: View3dDebug = {
 window.__view3d = debug;
 
 const client = new SolverClient();
+const session = new MorphSession(client);
 const vSolve = new Viewport($('#host-solve'));
 const vLinear = new Viewport($('#host-linear'));
 vSolve.onCamera = () => vLinear.copyCamera(vSolve);
@@ -189,64 +115,12 @@ let mode: Mode = 'view';
 let loaded: Loaded | null = null;
 let solved: Solved | null = null;
 let preview: Preview | null = null;
-/** The solve in flight: its last progress and how many levels it has reported. */
-let lastProgress: ProgressInfo | null = null;
-let levelsSeen = 0;
 let keyShown: number | null = null;
 let up = new THREE.Vector3(0, 1, 0);
 let loadGen = 0;
 let solveGen = 0;
 let pickedFor: Loaded | null = null;
 let bannerTimer: ReturnType<typeof setTimeout> | null = null;
-
-/** What one viewport draws: the coarse patches and, when there is one, a fine surface. */
-class ShapeView {
-  patch: PatchMesh | null = null;
-  fine: FineMesh | null = null;
-  private fineTris: Uint32Array | null = null;
-  constructor(readonly vp: Viewport) {}
-
-  reset(): void {
-    if (this.patch) this.vp.root.remove(this.patch.group), this.patch.dispose();
-    if (this.fine) this.vp.root.remove(this.fine.mesh), this.fine.dispose();
-    this.patch = null;
-    this.fine = null;
-    this.fineTris = null;
-  }
-
-  /** Coarse positions x (nNodes × 3 at offset) and optional fine vertex positions over `tris`. */
-  show(
-    quads: Uint32Array,
-    n: number,
-    x: ArrayLike<number>,
-    offset: number,
-    fine: { tris: Uint32Array; pos: ArrayLike<number> } | null,
-  ): void {
-    if (!this.patch || this.patch.nodes.geometry.getAttribute('position').count !== n || this.patch.quads !== quads) {
-      if (this.patch) this.vp.root.remove(this.patch.group), this.patch.dispose();
-      this.patch = new PatchMesh(quads, n);
-      this.vp.root.add(this.patch.group);
-    }
-    this.patch.update(x, offset);
-    if (fine) {
-      if (!this.fine || this.fineTris !== fine.tris) {
-        if (this.fine) this.vp.root.remove(this.fine.mesh), this.fine.dispose();
-        this.fine = new FineMesh(fine.tris, fine.pos.length / 3);
-        this.fineTris = fine.tris;
-        this.vp.root.add(this.fine.mesh);
-      }
-      this.fine.update(fine.pos);
-    }
-    const detail = !!fine && showDetail.checked;
-    if (this.fine) this.fine.mesh.visible = detail;
-    this.patch.surface.visible = !detail;
-    this.patch.edges.visible = showMesh.checked;
-    this.patch.nodes.visible = showMesh.checked;
-    this.vp.request();
-  }
-}
-const shapeSolve = new ShapeView(vSolve);
-const shapeLinear = new ShapeView(vLinear);
 
 // ---- elements ----
 const showDetail = $<HTMLInputElement>('#show-detail');
@@ -256,11 +130,13 @@ const solveBtn = $<HTMLButtonElement>('#solve');
 const cancelBtn = $<HTMLButtonElement>('#cancel');
 const statusEl = $('#status');
 const ladderEl = $('#ladder');
-const metricsEl = $('#metrics');
 const plot = $<HTMLCanvasElement>('#step-plot');
 const scrub = $<HTMLInputElement>('#scrub');
 const frameLabel = $('#frame-label');
 const playBtn = $<HTMLButtonElement>('#play');
+const viewStyle = () => ({ detail: showDetail.checked, mesh: showMesh.checked });
+const shapeSolve = new ShapeView(vSolve, viewStyle);
+const shapeLinear = new ShapeView(vLinear, viewStyle);
 
 function setStatus(text: string, state: 'loading' | 'solving' | 'ready' | 'error' | 'idle'): void {
   statusEl.textContent = text;
@@ -284,8 +160,7 @@ function banner(text: string | null, kind: 'error' | 'info' = 'error'): void {
 }
 
 function fail(what: string, e: unknown): void {
-  const o = (typeof e === 'object' && e !== null ? e : {}) as Record<string, unknown>;
-  const code = typeof o.code === 'string' ? o.code : e instanceof Problem3Error ? 'bad-file' : 'error';
+  const code = coreError(e, e instanceof Problem3Error ? 'bad-file' : 'error').code;
   const message = `${what}: ${S.errorText(e)}`;
   debug.error = { code, message };
   setStatus(message, 'error');
@@ -300,7 +175,10 @@ function quadsOf(p: Problem3): Uint32Array {
 const quadCache = new WeakMap<Problem3, Uint32Array>();
 function quadArray(p: Problem3): Uint32Array {
   let q = quadCache.get(p);
-  if (!q) quadCache.set(p, (q = quadsOf(p)));
+  if (!q) {
+    q = quadsOf(p);
+    quadCache.set(p, q);
+  }
   return q;
 }
 
@@ -388,10 +266,10 @@ function fitCamera(): void {
   if (!loaded) return;
   const box = new THREE.Box3();
   const pts: ArrayLike<number>[] = [];
-  loaded.problem?.keys.forEach((k) => pts.push(k.flat()));
+  for (const k of loaded.problem?.keys ?? []) pts.push(k.flat());
   // A picked mesh may cover a small part of the surfaces: frame the mesh then.
-  if (loaded.id !== 'picked' || !loaded.problem) loaded.surfaces.forEach((s) => s && pts.push(s.positions));
-  pts.forEach((p) => boxOf(p, box));
+  if (loaded.id !== 'picked' || !loaded.problem) for (const s of loaded.surfaces) if (s) pts.push(s.positions);
+  for (const p of pts) boxOf(p, box);
   if (box.isEmpty()) return;
   vSolve.fit(box, up, pts);
   vLinear.copyCamera(vSolve);
@@ -400,8 +278,8 @@ function fitCamera(): void {
 /** The up axis: the normal of a flat key (the disk), else +y. */
 function upAxis(l: Loaded): THREE.Vector3 {
   const boxes: THREE.Box3[] = [];
-  l.problem?.keys.forEach((k) => boxes.push(boxOf(k.flat())));
-  l.surfaces.forEach((s) => s && boxes.push(boxOf(s.positions)));
+  for (const k of l.problem?.keys ?? []) boxes.push(boxOf(k.flat()));
+  for (const s of l.surfaces) if (s) boxes.push(boxOf(s.positions));
   for (const b of boxes) {
     const s = b.getSize(new THREE.Vector3()).toArray();
     const max = Math.max(...s);
@@ -413,43 +291,14 @@ function upAxis(l: Loaded): THREE.Vector3 {
 
 // ---- metrics ----
 function metrics(): void {
-  const rows: [string, string][] = [];
-  if (solved) {
-    const r = solved.result;
-    rows.push(['U, physics', fmt(r.energy, 4)]);
-    if (solved.linear) rows.push(['U, linear blend', fmt(solved.linear.energy, 4)]);
-    if (solved.linear && r.energy > 0) rows.push(['linear / physics', `${fmt(solved.linear.energy / r.energy, 3)}×`]);
-    rows.push(['frames', String(r.nFrames)]);
-    rows.push(['quads · nodes', `${r.nQuads} · ${r.nNodes}`]);
-    rows.push(['inverted elements', String(debug.invertedCount ?? 0)]);
-    if (debug.timings.solveWorkerMs !== undefined) rows.push(['solve time', `${(debug.timings.solveWorkerMs / 1000).toFixed(2)} s`]);
-    if (detailTris) rows.push(['fine triangles', String(detailTris.length / 3)]);
-  } else if (loaded?.problem) {
-    rows.push(['quads · nodes', `${loaded.problem.quads.length} · ${nNodes(loaded.problem)}`]);
-    rows.push(['keys', String(loaded.problem.keys.length)]);
-  }
-  metricsEl.replaceChildren(
-    ...rows.flatMap(([k, v]) => {
-      const dt = document.createElement('dt');
-      dt.textContent = k;
-      const dd = document.createElement('dd');
-      dd.textContent = v;
-      dd.dataset.metric = k;
-      return [dt, dd];
-    }),
-  );
-  plot.hidden = !solved;
-  $('#report').hidden = !solved;
-  $('.plot-key').hidden = !solved;
-  $('#u-solve').textContent = solved ? `U = ${fmt(solved.result.energy, 4)}` : '';
-  $('#u-linear').textContent = solved?.linear ? `U = ${fmt(solved.linear.energy, 4)}` : solved ? 'not available' : '';
-  reportTable($<HTMLTableElement>('#report'), solved?.result.report ?? null);
-  $('#notes').replaceChildren(
-    ...(solved?.result.report.notes ?? []).map((n) => {
-      const li = document.createElement('li');
-      li.textContent = n;
-      return li;
-    }),
+  renderMetrics(
+    solved && {
+      ...solved,
+      inverted: debug.invertedCount ?? 0,
+      workerMs: debug.timings.solveWorkerMs,
+      fineTriangles: detailTris && detailTris.length / 3,
+    },
+    loaded?.problem ?? null,
   );
 }
 
@@ -458,12 +307,6 @@ function detailNote(text: string): void {
 }
 
 // ---- loading ----
-async function fetchOk(url: string): Promise<Response> {
-  const r = await fetch(url);
-  if (!r.ok) throw new Error(`${url}: HTTP ${r.status}`);
-  return r;
-}
-
 async function loadDemo(d: Demo3): Promise<void> {
   const gen = ++loadGen;
   const t0 = performance.now();
@@ -471,36 +314,12 @@ async function loadDemo(d: Demo3): Promise<void> {
   setLoading(`Loading ${d.label}…`);
   setStatus('Loading…', 'loading');
   try {
-    const [text, ...bufs] = await Promise.all([
-      fetchOk(d.problemUrl).then((r) => r.text()),
-      ...d.surfaces.map((s) => fetchOk(s.url).then((r) => r.arrayBuffer())),
-    ]);
-    if (gen !== loadGen) return;
-    let problem: Problem3;
-    try {
-      problem = parseProblem3(text);
-    } catch (e) {
-      throw new Problem3Error(`${d.id}.json: ${e instanceof Error ? e.message : String(e)}`);
-    }
-    const surfaces = await Promise.all(bufs.map((b, i) => parseNamed(new Uint8Array(b), d.surfaces[i]!.name, d.surfaces[i]!.format)));
+    const f = await fetchDemo(d, (bytes, name, format) => parseNamed(client, bytes, name, format));
     if (gen !== loadGen) return;
     debug.timings.loadMs = performance.now() - t0;
-    await setLoaded({ id: d.id, label: d.label, problem, surfaces, names: d.surfaces.map((s) => s.name) });
+    await setLoaded({ id: d.id, label: d.label, ...f });
   } catch (e) {
     if (gen === loadGen) fail(`Could not load ${d.label}`, e);
-  }
-}
-
-/** Parse a surface file in the solver worker (never on the page's thread). */
-async function parseNamed(bytes: Uint8Array, name: string, format: S.SurfaceFormat): Promise<S.Mesh3> {
-  try {
-    return await client.parseSurface(bytes, format);
-  } catch (e) {
-    // Keep the core's code (malformed-surface, empty-surface, …); the name says which file.
-    const code = (e as { code?: unknown } | null)?.code;
-    throw Object.assign(new Error(`${name}: ${e instanceof Error ? e.message : String(e)}`), {
-      code: typeof code === 'string' ? code : 'bad-surface',
-    });
   }
 }
 
@@ -508,30 +327,11 @@ async function openFiles(files: File[]): Promise<void> {
   const gen = ++loadGen;
   markDemo(null);
   try {
-    const json = files.filter((f) => /\.json$/i.test(f.name));
-    const surf = files.filter((f) => S.formatOf(f.name)).sort((a, b) => a.name.localeCompare(b.name, undefined, { numeric: true }));
-    const other = files.filter((f) => !json.includes(f) && !surf.includes(f));
-    if (other.length) throw new Problem3Error(`${other[0]!.name}: not a problem (.json) or a surface (.obj, .ply, .gltf, .glb)`);
-    if (json.length > 1) throw new Problem3Error('open one problem file (.json) at a time');
     setLoading('Reading the files…');
-    let problem: Problem3 | null = null;
-    if (json[0]) {
-      try {
-        problem = parseProblem3(await json[0].text());
-      } catch (e) {
-        throw new Problem3Error(`${json[0].name}: ${e instanceof Error ? e.message : String(e)}`);
-      }
-    }
-    const surfaces: S.Mesh3[] = [];
-    for (const f of surf) surfaces.push(await parseNamed(new Uint8Array(await f.arrayBuffer()), f.name, S.formatOf(f.name)!));
+    const f = await readFiles(files, (bytes, name, format) => parseNamed(client, bytes, name, format));
     if (gen !== loadGen) return;
-    if (problem && surfaces.length && surfaces.length !== problem.keys.length)
-      throw new Problem3Error(`${surfaces.length} surface files for ${problem.keys.length} keys: give one per key (or none)`);
-    if (!problem && surfaces.length !== 2)
-      throw new Problem3Error('give a 3D problem file, or two surfaces (key A and key B) to pick a mesh on');
-    const label = (json[0] ?? surf[0])!.name;
-    await setLoaded({ id: 'file', label, problem, surfaces, names: surf.map((f) => f.name) });
-    if (!problem) setMode('pick');
+    await setLoaded({ id: 'file', ...f });
+    if (!f.problem) setMode('pick');
   } catch (e) {
     if (gen === loadGen) fail('Could not open the files', e);
   }
@@ -544,7 +344,7 @@ async function setLoaded(l: Loaded): Promise<void> {
   debug.error = null;
   banner(null);
   solveGen++; // the solve in flight (if any) is for the old problem: drop its replies
-  client.cancel();
+  session.reset();
   cancelBtn.disabled = true;
   solveBtn.disabled = !l.problem;
   ladder(0, 0);
@@ -605,13 +405,12 @@ function ladder(n: number, active: number): void {
   );
 }
 
-function onProgress(p: ProgressInfo): void {
-  lastProgress = p;
+session.on('progress', (p) => {
   ladder(p.nLevels, p.level);
   const text = `Solving: level ${p.level + 1}/${p.nLevels}, ${p.frames} frames, iteration ${p.iteration}, U = ${fmt(p.energy, 4)}`;
   setStatus(text, 'solving');
   setLoading(preview ? previewPill(preview) : text);
-}
+});
 
 function previewLabel(p: Preview): string {
   return `ladder level ${p.level}/${p.nLevels || '?'} (${p.nFrames} frames, U = ${fmt(p.energy, 4)})`;
@@ -619,27 +418,18 @@ function previewLabel(p: Preview): string {
 
 /** The pill over the view while a preview plays: which level it is, and what is being solved now. */
 function previewPill(p: Preview): string {
-  const next = lastProgress && lastProgress.level + 1 > p.level ? ` level ${lastProgress.level + 1}/${lastProgress.nLevels}` : '';
+  const q = session.progress;
+  const next = q && q.level + 1 > p.level ? ` level ${q.level + 1}/${q.nLevels}` : '';
   return `Preview: ${previewLabel(p)} — solving${next}…`;
 }
 
 /** A ladder level's path arrived: draw and play it (its own frame count) until the result replaces it. */
-function onLevel(l: LevelInfo, problem: Problem3): void {
-  levelsSeen++;
+session.on('level', (l) => {
+  if (l.input.kind !== 'shell') return;
+  const problem = l.input.problem;
   const n = nNodes(problem);
   if (l.nFrames < 1 || l.frames.length !== l.nFrames * n * 3) return; // not a shell path of this mesh
-  preview = {
-    problem,
-    steps: l.steps,
-    nFrames: l.nFrames,
-    nNodes: n,
-    frames: l.frames,
-    directors: l.directors,
-    energy: l.energy,
-    level: levelsSeen,
-    nLevels: lastProgress?.nLevels ?? 0,
-    cancelled: false,
-  };
+  preview = { ...l, problem, nNodes: n };
   debug.previews++;
   syncPreviewDebug();
   keyShown = null;
@@ -647,8 +437,8 @@ function onLevel(l: LevelInfo, problem: Problem3): void {
   $('#u-solve').textContent = `preview, level ${preview.level}: U = ${fmt(l.energy, 4)}`;
   setPathFrames(l.nFrames);
   // Play from the solve's first level on; later levels keep the user's pause and place.
-  if (levelsSeen === 1 && mode !== 'pick') pb.play();
-}
+  if (l.level === 1 && mode !== 'pick') pb.play();
+});
 
 function syncPreviewDebug(): void {
   const p = preview;
@@ -671,8 +461,6 @@ function setPathFrames(n: number): void {
 
 /** Drop the preview (the view goes back to the solved path, or the keys). */
 function clearPreview(): void {
-  lastProgress = null;
-  levelsSeen = 0;
   if (!preview) return;
   preview = null;
   syncPreviewDebug();
@@ -680,45 +468,51 @@ function clearPreview(): void {
   $('#u-solve').textContent = solved ? `U = ${fmt(solved.result.energy, 4)}` : '';
 }
 
+session.on('state', ({ solving }) => {
+  solveBtn.disabled = solving || !loaded?.problem;
+  cancelBtn.disabled = !solving;
+});
+session.on('error', ({ error }) => {
+  clearPreview();
+  fail('The solve failed', error);
+});
+session.on('cancelled', () => cancelled());
+
+/**
+ * Solve the loaded problem at the chosen steps: the ladder with level previews, the
+ * linear blend beside it; a warm start from the solved path when only the step count
+ * went down to a divisor of its own (one Newton level, no ladder).
+ */
 async function solve(): Promise<void> {
   const l = loaded;
   if (!l?.problem) return;
   const problem = l.problem;
   const gen = ++solveGen;
   const steps = Number(stepsSel.value) || problem.steps;
-  const text = toProblemText(problem, steps);
-  solveBtn.disabled = true;
-  cancelBtn.disabled = false;
+  const input: SolveInput = { kind: 'shell', problem, options: { steps } };
   clearPreview();
   ladder(0, 0);
   setStatus('Solving…', 'solving');
   setLoading(`Solving ${l.label} in the worker…`);
   const t0 = performance.now();
-  const linear = client.baselineText(text, 'linear').then(
-    (r) => r,
-    () => null,
-  );
+  const r = await session.solve({ input, levels: true, baselines: ['linear'], warm: true });
+  if (gen !== solveGen || !r) return;
   try {
-    const r = await client.solveText(text, onProgress, (lv) => {
-      if (gen === solveGen) onLevel(lv, problem);
-    });
-    if (gen !== solveGen) return;
     debug.timings.solveRoundTripMs = performance.now() - t0;
     debug.timings.solveWorkerMs = r.workerMs;
     if (r.dim !== 3)
-      throw Object.assign(
-        new Error('this build of the core solved the problem as 2D (its result has no dim 3): rebuild the wasm with the 3D shell solver'),
-        {
-          code: 'no-3d',
-        },
+      throw new SolverError(
+        'this build of the core solved the problem as 2D (its result has no dim 3): rebuild the wasm with the 3D shell solver',
+        'no-3d',
       );
-    const lin = await linear;
+    const lin = await session.path('linear', input).catch(() => null);
     if (gen !== solveGen) return;
     if (lin) debug.timings.linearWorkerMs = lin.workerMs;
     let inv = 0;
     for (let i = 0; i < r.inverted.length; i++) inv += r.inverted[i]!;
     solved = { problem, result: r, linear: lin && lin.dim === 3 ? lin : null, detail: null, steps };
     debug.energy = r.energy;
+    debug.init = r.report.init;
     debug.linearEnergy = solved.linear?.energy ?? null;
     debug.invertedCount = inv;
     debug.nQuads = r.nQuads;
@@ -752,59 +546,24 @@ async function solve(): Promise<void> {
     if (mode !== 'pick') pb.play();
   } catch (e) {
     if (gen !== solveGen) return;
-    if (isSolverError(e, 'cancelled')) cancelled();
-    else if (isSolverError(e, 'superseded')) return;
-    else {
-      clearPreview();
-      fail('The solve failed', e);
-    }
-  } finally {
-    if (gen === solveGen) {
-      solveBtn.disabled = false;
-      cancelBtn.disabled = true;
-    }
+    clearPreview();
+    fail('The solve failed', e);
   }
 }
 
-/**
- * The elevation maps of the loaded surfaces over the problem's keys: the file's directors,
- * or none (the core then takes the default directors, the nodal normals, which is the
- * direction the solver's default directors have too).
- */
+/** The elevation maps of the loaded surfaces (the loading pill says so; the time goes to the debug hook). */
 function buildDetail(problem: Problem3, l: Loaded): NonNullable<Loaded['detail']> {
-  const none = (note: string) => ({ model: null, tris: null, note });
-  const nk = problem.keys.length;
-  if (l.surfaces.length !== nk || l.surfaces.some((x) => !x))
-    return none('No fine surface for every key: the coarse shell patches are shown shaded.');
-  const n = nNodes(problem) * 3;
-  const kp = new Float64Array(nk * n);
-  for (let k = 0; k < nk; k++) kp.set(keyFlat(problem, k), k * n);
-  const kd = problem.directors ? Float64Array.from(problem.directors.flat(2)) : new Float64Array(0);
   setLoading('Building the elevation maps…');
-  const t0 = performance.now();
-  try {
-    const model = S.buildDetail(quadArray(problem), kp, kd, nk, l.surfaces as S.Mesh3[], DETAIL_RESOLUTION);
-    debug.timings.detailMs = performance.now() - t0;
-    const missed = Array.from({ length: nk }, (_, k) => model.keyMissed(k).reduce((a, b) => a + b, 0));
-    const note =
-      `Fine surfaces: ${l.names.join(', ')}; elevation maps at resolution ${model.resolution} (built in ${debug.timings.detailMs.toFixed(0)} ms)` +
-      (missed.some((m) => m > 0) ? `; grid vertices that missed the fine surface, per key: ${missed.join(', ')}.` : '.');
-    return { model, tris: model.triangles(), note };
-  } catch (e) {
-    // The path is good; only the fine surfaces do not fit this mesh (e.g. a picked mesh
-    // that covers part of them): say why and show the coarse patches.
-    const msg = `The fine surfaces could not be mapped onto this mesh: ${S.errorText(e)}. Showing the coarse shell patches.`;
-    return { ...none(msg), banner: msg };
-  }
+  const d = elevationMaps(problem, l.surfaces, l.names);
+  if (d.ms !== undefined) debug.timings.detailMs = d.ms;
+  return d;
 }
-/** Samples per patch side of the rebuilt surface. */
-const DETAIL_RESOLUTION = 16;
 
 // ---- modes ----
 function setMode(m: Mode): void {
   mode = m;
   document.body.dataset.mode = m;
-  document.querySelectorAll<HTMLButtonElement>('[data-mode]').forEach((b) => b.setAttribute('aria-pressed', String(b.dataset.mode === m)));
+  for (const b of document.querySelectorAll<HTMLButtonElement>('[data-mode]')) b.setAttribute('aria-pressed', String(b.dataset.mode === m));
   $('#views').hidden = m === 'pick';
   $('#view-linear').hidden = m !== 'compare';
   $('#pick').hidden = m !== 'pick';
@@ -855,22 +614,26 @@ $('#pick-solve').addEventListener('click', () => {
 
 // ---- controls ----
 function markDemo(id: string | null): void {
-  document.querySelectorAll<HTMLButtonElement>('[data-demo]').forEach((b) => b.setAttribute('aria-pressed', String(b.dataset.demo === id)));
+  for (const b of document.querySelectorAll<HTMLButtonElement>('[data-demo]'))
+    b.setAttribute('aria-pressed', String(b.dataset.demo === id));
 }
 
 demoButtons($('#demos'), DEMOS, (d) => void loadDemo(d));
 
-document
-  .querySelectorAll<HTMLButtonElement>('[data-mode]')
-  .forEach((b) => b.addEventListener('click', () => setMode(b.dataset.mode as Mode)));
+for (const b of document.querySelectorAll<HTMLButtonElement>('[data-mode]'))
+  b.addEventListener('click', () => setMode(b.dataset.mode as Mode));
 showDetail.addEventListener('change', () => drawFrame(pb.frame));
 showMesh.addEventListener('change', () => drawFrame(pb.frame));
 solveBtn.addEventListener('click', () => void solve());
 stepsSel.addEventListener('change', () => void solve());
 /** After Cancel: the last preview stays on screen, said to be an unfinished coarse level. */
 function cancelled(): void {
+  solveGen++;
   setLoading(null);
-  if (!preview) return setStatus('Cancelled.', 'idle');
+  if (!preview) {
+    setStatus('Cancelled.', 'idle');
+    return;
+  }
   preview.cancelled = true;
   syncPreviewDebug();
   const text = `Cancelled. Shown: the unfinished coarse path of ${previewLabel(preview)}, not the solved morph.`;
@@ -878,14 +641,7 @@ function cancelled(): void {
   banner(text, 'info');
   $('#u-solve').textContent = `cancelled preview, level ${preview.level}: U = ${fmt(preview.energy, 4)}`;
 }
-cancelBtn.addEventListener('click', () => {
-  if (client.cancel()) {
-    solveGen++;
-    cancelled();
-    solveBtn.disabled = false;
-    cancelBtn.disabled = true;
-  }
-});
+cancelBtn.addEventListener('click', () => session.cancel());
 $('#save').addEventListener('click', () => {
   const p = mode === 'pick' ? (picker.problem(Number(stepsSel.value) || 32) ?? loaded?.problem) : loaded?.problem;
   if (!p) return banner('Nothing to save yet: load a demo or pick a mesh.', 'info');
@@ -907,19 +663,21 @@ fileInput.addEventListener('change', () => {
  */
 const PREVIEW_DRAW_MS = 80;
 let lastDraw = 0;
-let drawTimer: ReturnType<typeof setTimeout> | null = null;
+let drawPending = false;
 pb.onFrame = (f) => {
-  if (!preview || preview.cancelled || !client.solving) return drawFrame(f);
+  if (!preview || preview.cancelled || !session.solving) return drawFrame(f);
   const wait = PREVIEW_DRAW_MS - (performance.now() - lastDraw);
   if (wait <= 0) {
     lastDraw = performance.now();
     drawFrame(f);
-  } else
-    drawTimer ??= setTimeout(() => {
-      drawTimer = null;
+  } else if (!drawPending) {
+    drawPending = true;
+    setTimeout(() => {
+      drawPending = false;
       lastDraw = performance.now();
       drawFrame(pb.frame);
     }, wait);
+  }
 };
 pb.onState = () => {
   playBtn.textContent = pb.playing ? '❚❚' : '▶';
