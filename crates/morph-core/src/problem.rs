@@ -15,6 +15,11 @@
 //! [`crate::energy::StepEnergy`]) are optional; no other fields are allowed (a misspelt `"pin"` must not silently drop
 //! the pins). Key k sits at frame k·steps; there are (keys − 1)·steps + 1 frames.
 //!
+//! An optional `"detail"` section (2D only) carries each key's SVG outline and image
+//! reference for the page (`{"keys": [{"svg": "…", "image": "…"}, …], "resolution": 32,
+//! "placement": "drawn"}`). The solver does not use it; its shape is checked (`MalformedJson`)
+//! and it must have one entry per key (`KeyCountMismatch`), after step 1 and before step 2.
+//!
 //! # Checks, in order
 //!
 //! 1. **Text**: at most [`MAX_TEXT_BYTES`] → else `TooLarge`; valid JSON → else
@@ -128,7 +133,22 @@ impl Problem {
         }
         check_header(text, FORMAT)?;
         let raw: RawProblem = serde_json::from_str(text).map_err(json_error)?;
-        let RawProblem { quads, keys, material, steps, pins, dim, directors, thickness, energy, .. } = raw;
+        let RawProblem { quads, keys, material, steps, pins, dim, directors, thickness, energy, detail, .. } = raw;
+        if let Some(d) = detail {
+            if dim.unwrap_or(2) != 2 {
+                return Err(MorphError::MalformedJson("`detail` (SVG outlines) belongs to 2D problems".into()));
+            }
+            if d.resolution.is_some_and(|r| !(1..=256).contains(&r)) {
+                return Err(MorphError::MalformedJson("detail.resolution must be from 1 to 256".into()));
+            }
+            if d.keys.len() != keys.len() {
+                return Err(MorphError::KeyCountMismatch {
+                    what: "detail outlines".into(),
+                    expected: keys.len(),
+                    found: d.keys.len(),
+                });
+            }
+        }
         let material = Material { young: material.young, poisson: material.poisson };
         let flat = |sets: &[Nodes], dim: usize, what: &str| -> Result<Vec<Vec<f64>>, MorphError> {
             sets.iter().enumerate().map(|(k, n)| n.flat(dim, &format!("{what} {k}"))).collect()
@@ -622,6 +642,48 @@ struct RawProblem {
     thickness: Option<f64>,
     #[serde(default)]
     energy: Option<StepEnergy>,
+    #[serde(default)]
+    detail: Option<RawDetail>,
+}
+
+/// The page's `detail` section: checked for shape, otherwise unused by the solver.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawDetail {
+    #[serde(deserialize_with = "de_detail_keys")]
+    keys: Vec<RawDetailKey>,
+    #[serde(default)]
+    resolution: Option<u32>,
+    #[serde(default)]
+    #[allow(dead_code)]
+    placement: Option<RawPlacement>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+#[allow(dead_code)]
+struct RawDetailKey {
+    svg: String,
+    #[serde(default)]
+    name: Option<String>,
+    #[serde(default)]
+    image: Option<String>,
+    #[serde(default, rename = "imageName")]
+    image_name: Option<String>,
+    #[serde(default)]
+    exact: Option<bool>,
+}
+
+#[derive(Deserialize)]
+#[serde(rename_all = "lowercase")]
+#[allow(dead_code)]
+enum RawPlacement {
+    Drawn,
+    Fit,
+}
+
+fn de_detail_keys<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<RawDetailKey>, D::Error> {
+    capped_seq(d, MAX_KEYS, "detail outlines")
 }
 
 #[derive(Serialize)]

@@ -991,3 +991,30 @@ fn path_output_has_the_schema_fields() {
         assert!(m.contains_key(k), "metrics.{k}");
     }
 }
+
+#[test]
+fn detail_section_is_checked_and_ignored_by_the_solver() {
+    let key = json!({"svg": "M0 0L1 0L1 1Z", "name": "a.svg", "image": "data:image/png;base64,AA==", "imageName": "a.png", "exact": true});
+    let mut v = square();
+    v["detail"] = json!({"keys": [key, {"svg": "<svg/>"}], "resolution": 16, "placement": "fit"});
+    let with = parse(&v).expect("a problem with a detail section parses");
+    assert_eq!(with, parse(&square()).unwrap(), "the section does not change the problem");
+    // One entry per key.
+    v["detail"] = json!({"keys": [{"svg": "M0 0Z"}]});
+    let e = parse(&v).unwrap_err();
+    assert_eq!(e.code(), "key-count-mismatch", "{e}");
+    assert!(e.to_string().contains("1 detail outlines, expected 2"), "{e}");
+    // The shape: unknown fields, a missing svg, a bad placement or resolution.
+    for bad in [
+        json!({"keys": [{"svg": "M0 0Z"}, {"svg": "M0 0Z"}], "colour": 1}),
+        json!({"keys": [{"svg": "M0 0Z"}, {"image": "x.png"}]}),
+        json!({"keys": [{"svg": "M0 0Z"}, {"svg": "M0 0Z", "img": "x.png"}]}),
+        json!({"keys": [{"svg": "M0 0Z"}, {"svg": "M0 0Z"}], "placement": "stretch"}),
+        json!({"keys": [{"svg": "M0 0Z"}, {"svg": "M0 0Z"}], "resolution": 0}),
+        json!({"keys": [{"svg": "M0 0Z"}, {"svg": 3}]}),
+    ] {
+        v["detail"] = bad.clone();
+        let e = parse(&v).unwrap_err();
+        assert_eq!(e.code(), "malformed-json", "{bad}: {e}");
+    }
+}
