@@ -41,7 +41,8 @@ export function readDetailSection(raw: unknown, nKeys: number): DetailSection | 
   if (raw === undefined || raw === null) return null;
   if (typeof raw !== 'object' || Array.isArray(raw)) throw new DetailSectionError('"detail" must be an object');
   const o = raw as Record<string, unknown>;
-  for (const k of Object.keys(o)) if (!FIELDS.has(k)) throw new DetailSectionError(`unknown detail field "${k}" (keys, resolution, placement)`);
+  for (const k of Object.keys(o))
+    if (!FIELDS.has(k)) throw new DetailSectionError(`unknown detail field "${k}" (keys, resolution, placement)`);
   if (!Array.isArray(o.keys)) throw new DetailSectionError('"detail.keys" must be an array (one entry per key)');
   if (o.keys.length !== nKeys) throw new DetailSectionError(`"detail.keys" has ${o.keys.length} entries, the problem has ${nKeys} keys`);
   const keys = o.keys.map((e: unknown, k: number): DetailKey => {

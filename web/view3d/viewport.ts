@@ -45,8 +45,22 @@ export class Viewport {
     this.key.target.position.set(0, 0, -4);
     this.camera.add(this.key.target);
     this.scene.add(this.camera, this.hemi, fill, this.root);
-    new ResizeObserver(() => this.resize()).observe(host);
+    this.resizeObserver.observe(host);
     this.resize();
+  }
+
+  private readonly resizeObserver = new ResizeObserver(() => this.resize());
+
+  /** Stop observing, free the renderer and its WebGL context now (browsers cap live contexts). */
+  dispose(): void {
+    if (this.raf) cancelAnimationFrame(this.raf);
+    this.raf = 0;
+    this.resizeObserver.disconnect();
+    this.controls.dispose();
+    const gl = this.renderer.getContext();
+    this.renderer.dispose();
+    gl.getExtension('WEBGL_lose_context')?.loseContext();
+    this.canvas.remove();
   }
 
   setUp(up: THREE.Vector3): void {

@@ -1,7 +1,9 @@
 // <actual-morph>: the custom element, a thin layer over createMorph. Attributes reflect to
 // properties (and back); the problem comes from the `problem` property, else `src`, else an
-// inline <script type="application/json"> child. Removing the element disposes the widget
-// (its worker ends); moving it within the page keeps it.
+// inline <script type="application/json"> child; `path-src` names a precomputed path file
+// played with no solve. Removing the element disposes the widget (its worker ends); moving it
+// within the page keeps it. Safe to import without a DOM (server-side rendering): the class
+// extends HTMLElement only where there is one, and nothing else runs at module load.
 import type { LoopMode } from '../playback/clock';
 import {
   createMorph,
@@ -10,7 +12,9 @@ import {
   type MorphEventMap,
   type MorphOptions,
   type PathKind,
+  type PathFileInput,
   type PathResult,
+  type ShellProblem,
   type ViewMode,
 } from './morph';
 import type { Init, Method, Problem, StepEnergy } from '../solver/problem';
@@ -27,9 +31,14 @@ function oneOf<T extends string>(v: string | null, allowed: readonly T[], fallba
   return (allowed as readonly string[]).includes(s) ? (s as T) : fallback;
 }
 
-export class ActualMorphElement extends HTMLElement {
+/** HTMLElement where there is a DOM; elsewhere (Node, SSR) a placeholder that is never constructed. */
+const Base: typeof HTMLElement = typeof HTMLElement === 'undefined' ? (class {} as unknown as typeof HTMLElement) : HTMLElement;
+
+// biome-ignore lint/suspicious/noUnsafeDeclarationMerging: the interface below only adds typed event listeners
+export class ActualMorphElement extends Base {
   static readonly observedAttributes = [
     'src',
+    'path-src',
     'autoplay',
     'loop',
     'controls',
@@ -46,6 +55,7 @@ export class ActualMorphElement extends HTMLElement {
 
   #morph: Morph | null = null;
   #problem: ProblemInput | null = null;
+  #pathFile: PathFileInput | null = null;
   #pending = false;
   #waitingForParse = false;
 
@@ -74,8 +84,8 @@ export class ActualMorphElement extends HTMLElement {
 
   attributeChangedCallback(name: string, old: string | null, value: string | null): void {
     if (!this.#morph || old === value) return;
-    if (name === 'src') {
-      if (this.#problem === null) this.#loadSource();
+    if (name === 'src' || name === 'path-src') {
+      if (this.#problem === null || name === 'path-src') this.#loadSource();
       return;
     }
     // Batch several attribute changes into one update (one re-solve at most).
@@ -108,18 +118,20 @@ export class ActualMorphElement extends HTMLElement {
   #loadSource(): void {
     const m = this.#morph;
     if (!m) return;
+    const ps = this.getAttribute('path-src')?.trim();
+    const path = this.#pathFile ?? (ps ? ps : undefined);
     if (this.#problem !== null) {
-      void m.load(this.#problem).catch(() => {});
+      void m.load(this.#problem, path).catch(() => {});
       return;
     }
     const src = this.getAttribute('src');
     if (src !== null && src.trim() !== '') {
-      void m.loadUrl(src.trim()).catch(() => {});
+      void m.loadUrl(src.trim(), path).catch(() => {});
       return;
     }
     const inline = this.querySelector<HTMLScriptElement>(':scope > script[type="application/json"]');
     if (inline) {
-      void m.load(inline.textContent ?? '').catch(() => {});
+      void m.load(inline.textContent ?? '', path).catch(() => {});
       return;
     }
     // Parsed before its children (the element was defined before the parser reached it).
@@ -143,6 +155,21 @@ export class ActualMorphElement extends HTMLElement {
   }
   set src(v: string) {
     this.setAttribute('src', v);
+  }
+  /** `path-src`: the URL of a precomputed path file of the problem (played with no solve and no worker). */
+  get pathSrc(): string {
+    return this.getAttribute('path-src') ?? '';
+  }
+  set pathSrc(v: string) {
+    this.setAttribute('path-src', v);
+  }
+  /** A path file's JSON text or object (wins over `path-src`); null to drop it. */
+  get pathFile(): PathFileInput | null {
+    return this.#pathFile;
+  }
+  set pathFile(v: PathFileInput | null) {
+    this.#pathFile = v;
+    this.#loadSource();
   }
   get autoplay(): boolean {
     return this.hasAttribute('autoplay');
@@ -231,13 +258,21 @@ export class ActualMorphElement extends HTMLElement {
   // ------------------------------------------------------------------ properties and methods
 
   /** The problem (set: a problem file object or its JSON text; takes precedence over `src`). */
-  get problem(): Problem | null {
+  get problem(): Problem | ShellProblem | null {
     return this.#morph?.problem ?? null;
+  }
+  /** What is played: `coarse`, `detail` (2D with outlines) or `shell` (3D); null before a load. */
+  get kind(): 'coarse' | 'detail' | 'shell' | null {
+    return this.#morph?.kind ?? null;
+  }
+  /** Solver workers this element started (0 while it plays a path file, or waits to be scrolled into view). */
+  get workersStarted(): number {
+    return this.#morph?.workersStarted ?? 0;
   }
   set problem(v: ProblemInput | null) {
     this.#problem = v;
     if (v === null) this.#loadSource();
-    else void this.#morph?.load(v).catch(() => {});
+    else void this.#morph?.load(v, this.#pathFile ?? undefined).catch(() => {});
   }
   /** The engine under the element (null while disconnected). */
   get morph(): Morph | null {
@@ -283,14 +318,16 @@ export class ActualMorphElement extends HTMLElement {
   solve(): Promise<PathResult> {
     return this.#morph ? this.#morph.solve() : Promise.reject(new Error('actual-morph: not connected'));
   }
-  /** Load a problem, as setting `problem` does, and wait for its solve. */
-  load(problem: ProblemInput): Promise<void> {
+  /** Load a problem (and optionally its path file), as setting `problem` does, and wait for its solve. */
+  load(problem: ProblemInput, pathFile?: PathFileInput): Promise<void> {
     this.#problem = problem;
-    return this.#morph ? this.#morph.load(problem) : Promise.resolve();
+    if (pathFile !== undefined) this.#pathFile = pathFile;
+    return this.#morph ? this.#morph.load(problem, this.#pathFile ?? undefined) : Promise.resolve();
   }
 }
 
 // Typed events: el.addEventListener('solved', (e) => e.detail.path).
+// biome-ignore lint/suspicious/noUnsafeDeclarationMerging: adds typed overloads to the class above
 export interface ActualMorphElement {
   addEventListener<K extends keyof MorphEventMap>(
     type: K,

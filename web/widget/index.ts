@@ -1,5 +1,7 @@
-// The `actual-morph` package: the <actual-morph> custom element (registered on import) and
-// the createMorph JS API it is built on. See web/embed.html and packages/actual-morph/README.md.
+// The `actual-morph` package: the <actual-morph> custom element (registered on import where
+// `customElements` exists; importing it without a DOM, e.g. during server-side rendering,
+// does nothing) and the createMorph JS API it is built on. See web/embed.html and
+// packages/actual-morph/README.md.
 import { defineActualMorph } from './element';
 
 export { ActualMorphElement, defineActualMorph } from './element';
@@ -12,10 +14,12 @@ export type {
   Morph,
   MorphEventMap,
   MorphOptions,
+  PathFileInput,
   PathKind,
   PathResult,
   Problem,
   ProgressInfo,
+  ShellProblem,
   SolvedDetail,
   ViewMode,
 } from './morph';

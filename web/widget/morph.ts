@@ -1,35 +1,63 @@
-// createMorph(element, options): the widget's engine. It owns one solver worker (through
-// the app's SolverClient), one three.js MorphView per shown path (the app's drawing through
-// the bilinear shape functions) and one Playback clock. It draws into a shadow root of the
-// element (styles adopted, no inline styles), sizes to the element's box (each view has a
-// ResizeObserver) and pauses while the element is off screen (IntersectionObserver). Events
-// (`solved`, `progress`, `frame`, `error`) are CustomEvents dispatched on the element.
-// Every string that comes from a problem, a URL or an error goes into the DOM as textContent.
+// createMorph(element, options): the widget's engine. It plays 2D problems (coarse, or with
+// the file's detail section: outline, fill and image morph), 3D shell problems and
+// precomputed path files. It owns one Playback clock, one view per shown path (2D: the app's
+// MorphView, drawn through the bilinear shape functions; 3D: the 3D page's orbit viewport)
+// and, through WidgetSolver (solve.ts, the one place that requests solves), a solver worker
+// started on the first solve only: a widget that plays a path file starts none, and the
+// automatic solve waits until the element is first on screen (IntersectionObserver). It draws
+// into a shadow root of the element (styles adopted, no inline styles), sizes to the element's
+// box and pauses while off screen. Events (`solved`, `progress`, `frame`, `error`) are
+// CustomEvents dispatched on the element. Every string that comes from a problem, a URL or an
+// error goes into the DOM as textContent.
 import { Playback, type LoopMode } from '../playback/clock';
 import type { ColourMode } from '../scene/colors';
 import { bounds, type Box } from '../scene/shape';
 import { MorphView } from '../scene/view';
-import { SolverClient, isSolverError } from '../solver/client';
+import { isSolverError } from '../solver/client';
 import type { Init, Method, Problem, SolveOptions, StepEnergy } from '../solver/problem';
 import type { PathResult, ProgressInfo } from '../solver/protocol';
-import { MorphError, errorInfo, fetchProblem, toProblem, type MorphErrorInfo, type ProblemInput } from './source';
+import { keyFlat } from '../view3d/problem3';
+import { WidgetDetail } from './detail';
+import { PathFileError, readPathFile, type PathTarget } from './path-file';
+import { ShellView } from './pane3d';
+import { type PathKind, type SolveJob, WidgetSolver } from './solve';
+import {
+  MorphError,
+  errorInfo,
+  fetchProblem,
+  fetchText,
+  toLoaded,
+  type Loaded,
+  type MorphErrorInfo,
+  type ProblemInput,
+  type ShellProblem,
+} from './source';
 import { adoptStyles } from './styles';
 
 export type { PathResult, ProgressInfo } from '../solver/protocol';
 export type { Init, Method, Problem } from '../solver/problem';
+export type { PathKind } from './solve';
+export type { ShellProblem } from './source';
+
+/** A path file (`actual-morph/path`): its URL, its JSON text or the parsed object. */
+export type PathFileInput = string | URL | object;
 
 /** What is drawn: the least-energy path, a baseline, or all three side by side. */
 export type ViewMode = 'physics' | 'linear' | 'arap' | 'compare';
 /** `texture`: the source's colour bands carried by the correspondence; `strain`: energy-density heat map. */
 export type ColourScheme = 'texture' | 'strain';
-/** The kind of a computed path. */
-export type PathKind = 'physics' | 'linear' | 'arap';
 
 export interface MorphOptions {
   /** The problem: a problem file object or its JSON text. */
   problem?: ProblemInput;
   /** Or a URL of a problem file (ignored when `problem` is given). */
   src?: string | URL;
+  /**
+   * A precomputed path of that problem (`morph solve -o`, or a solved widget's
+   * `path.pathJson`): its URL, JSON text or object. Played as the physics path with no
+   * solve and no worker.
+   */
+  pathFile?: PathFileInput;
   /** Optimiser (default `newton`). */
   method?: Method;
   /** Start path (default `linear`; the core switches to ARAP when it must). */
@@ -52,9 +80,11 @@ export interface MorphOptions {
   controls?: boolean;
   /** Draw the element edges (default false). */
   wireframe?: boolean;
-  /** Solve as soon as a problem is loaded (default true). */
+  /** Solve as soon as a problem is loaded and the element is first on screen (default true). */
   autoSolve?: boolean;
 }
+
+type EngineOptions = Required<Omit<MorphOptions, 'problem' | 'src' | 'pathFile'>>;
 
 export interface SolvedDetail {
   /** The main path (the least-energy path, or the baseline of a `linear`/`arap` view). */
@@ -86,8 +116,12 @@ export interface Morph {
   readonly path: PathResult | null;
   /** Every path computed for the current view. */
   readonly paths: Partial<Record<PathKind, PathResult>>;
-  /** The loaded problem (normalised), or null. */
-  readonly problem: Problem | null;
+  /** The loaded problem (normalised; a 3D one has `dim: 3`), or null. */
+  readonly problem: Problem | ShellProblem | null;
+  /** What is played: `coarse` (2D), `detail` (2D with outlines), `shell` (3D); null before a load. */
+  readonly kind: 'coarse' | 'detail' | 'shell' | null;
+  /** Solver workers this widget started (0 while it only plays a path file or waits to be seen). */
+  readonly workersStarted: number;
   /** The frame the clock is on, and the frame last drawn on the canvas. */
   readonly frame: number;
   readonly drawnFrame: number;
@@ -97,11 +131,11 @@ export interface Morph {
   readonly solving: boolean;
   /** The last error, cleared by a successful load/solve. */
   readonly error: MorphErrorInfo | null;
-  readonly options: Readonly<Required<Omit<MorphOptions, 'problem' | 'src'>>>;
-  /** Load a problem (object or JSON text); solves it unless `autoSolve` is false. */
-  load(problem: ProblemInput): Promise<void>;
-  /** Fetch a problem file, then as `load`. */
-  loadUrl(url: string | URL): Promise<void>;
+  readonly options: Readonly<EngineOptions>;
+  /** Load a problem (object or JSON text) and optionally its path file; solves it (once on screen) unless `autoSolve` is false or the path is given. */
+  load(problem: ProblemInput, pathFile?: PathFileInput): Promise<void>;
+  /** Fetch a problem file (and a path file), then as `load`. */
+  loadUrl(url: string | URL, pathFile?: PathFileInput): Promise<void>;
   /** Solve the loaded problem for the current view: resolves with the main path. */
   solve(): Promise<PathResult>;
   play(): void;
@@ -109,7 +143,7 @@ export interface Morph {
   /** Show frame `frame` (clamped); does not change the play state. */
   seek(frame: number): void;
   /** Change options; re-solves when the method, init, steps or view need new paths. */
-  set(options: Partial<Omit<MorphOptions, 'problem' | 'src'>>): void;
+  set(options: Partial<EngineOptions>): void;
   /** Typed listener for the events dispatched on `element`; returns a function that removes it. */
   on<K extends keyof MorphEventMap>(type: K, listener: (event: MorphEventMap[K]) => void): () => void;
   /** End the worker, free the WebGL contexts and remove what the widget drew. */
@@ -117,7 +151,7 @@ export interface Morph {
   readonly disposed: boolean;
 }
 
-const DEFAULTS: Required<Omit<MorphOptions, 'problem' | 'src'>> = {
+const DEFAULTS: EngineOptions = {
   method: 'newton',
   init: 'linear',
   steps: null,
@@ -162,18 +196,21 @@ function fmt(x: number): string {
   return Math.abs(x) >= 1e-3 && Math.abs(x) < 1e4 ? x.toPrecision(3) : x.toExponential(2);
 }
 
-/** A path that just shows the key shapes (drawn while the first solve runs). */
-function keysPath(p: Problem): PathResult {
-  const nNodes = p.keys[0]!.length;
-  const nFrames = p.keys.length;
-  const nQuads = p.quads.length;
-  const frames = new Float64Array(p.keys.flat(2));
+/** A path that just shows the key shapes (drawn until the first solve is done). */
+function keysPath(l: Loaded): PathResult {
+  const keys = l.problem.keys as number[][][];
+  const dim = l.dim;
+  const nNodes = keys[0]!.length;
+  const nFrames = keys.length;
+  const nQuads = l.problem.quads.length;
+  const frames = new Float64Array(keys.flat(2));
   return {
     kind: 'linear',
     nNodes,
     nFrames,
     nQuads,
     frames,
+    ...(dim === 3 ? { dim: 3 } : {}),
     stepEnergy: new Float64Array(Math.max(0, nFrames - 1)),
     areaChange: new Float64Array(nFrames * nQuads),
     inverted: new Uint8Array(nFrames * nQuads),
@@ -186,10 +223,18 @@ function keysPath(p: Problem): PathResult {
   };
 }
 
+/** What a path file must match for this problem. */
+function pathTarget(l: Loaded): PathTarget {
+  if (l.dim === 3) return { dim: 3, nQuads: l.problem.quads.length, keys: l.problem.keys.map((_, k) => keyFlat(l.problem, k)) };
+  return { dim: 2, nQuads: l.problem.quads.length, keys: l.problem.keys.map((k) => new Float64Array(k.flat())) };
+}
+
+/** One shown path: a 2D MorphView or a 3D ShellView. */
 interface Pane {
   kind: PathKind;
   host: HTMLElement;
-  view: MorphView;
+  view2: MorphView | null;
+  view3: ShellView | null;
   label: HTMLElement | null;
   drawn: number;
 }
@@ -212,11 +257,11 @@ class MorphImpl implements Morph {
     empty: HTMLElement;
     legend: HTMLElement;
   };
-  private opts: Required<Omit<MorphOptions, 'problem' | 'src'>>;
-  private client: SolverClient;
+  private opts: EngineOptions;
+  private readonly solver = new WidgetSolver();
   private readonly pb = new Playback();
   private panes: Pane[] = [];
-  private current: Problem | null = null;
+  private current: Loaded | null = null;
   private quads = new Uint32Array(0);
   private source = new Float64Array(0);
   /** Paths for the current problem and solve options (`sig`). */
@@ -224,15 +269,19 @@ class MorphImpl implements Morph {
   private preview: PathResult | null = null;
   /** The paths on screen (kept while a re-solve with other options runs). */
   private shown: Partial<Record<PathKind, PathResult>> = {};
+  private readonly detail = new WidgetDetail();
   private generation = 0;
   private problemId = 0;
   private inFlight = 0;
   private fetchAbort: AbortController | null = null;
-  private pendingFetch: Promise<Problem> | null = null;
+  private pendingFetch: Promise<unknown> | null = null;
   private running: { key: string; promise: Promise<PathResult> } | null = null;
   private lastError: MorphErrorInfo | null = null;
   private lastFrame = -1;
   private visible = typeof IntersectionObserver === 'undefined';
+  /** The element has been on screen (the automatic solve waits for it). */
+  private seen = typeof IntersectionObserver === 'undefined';
+  private autoSolvePending = false;
   private resumeOnVisible = false;
   private readonly io: IntersectionObserver | null;
   private isDisposed = false;
@@ -242,7 +291,7 @@ class MorphImpl implements Morph {
     this.element = element;
     this.root = shadowFor(element);
     this.unadopt = adoptStyles(this.root);
-    const { problem, src, ...rest } = options;
+    const { problem, src, pathFile, ...rest } = options;
     this.opts = { ...DEFAULTS, ...stripUndefined(rest) };
 
     const wrap = el('div', 'am', 'root');
@@ -294,9 +343,6 @@ class MorphImpl implements Morph {
     this.pb.onFrame = (f) => this.onFrame(f);
     this.pb.onState = () => this.updateControls();
 
-    this.client = new SolverClient();
-    this.buildPanes();
-    this.applyStyle();
     this.updateControls();
 
     if (typeof IntersectionObserver !== 'undefined') {
@@ -307,8 +353,8 @@ class MorphImpl implements Morph {
       this.io.observe(element);
     } else this.io = null;
 
-    if (problem !== undefined) void this.load(problem).catch(() => {});
-    else if (src !== undefined) void this.loadUrl(src).catch(() => {});
+    if (problem !== undefined) void this.load(problem, pathFile).catch(() => {});
+    else if (src !== undefined) void this.loadUrl(src, pathFile).catch(() => {});
   }
 
   // ------------------------------------------------------------------ state
@@ -320,8 +366,15 @@ class MorphImpl implements Morph {
   get paths(): Partial<Record<PathKind, PathResult>> {
     return { ...this.shown, ...this.cache.paths };
   }
-  get problem(): Problem | null {
-    return this.current;
+  get problem(): Problem | ShellProblem | null {
+    return this.current?.problem ?? null;
+  }
+  get kind(): 'coarse' | 'detail' | 'shell' | null {
+    const c = this.current;
+    return !c ? null : c.dim === 3 ? 'shell' : c.detail ? 'detail' : 'coarse';
+  }
+  get workersStarted(): number {
+    return this.solver.workersStarted;
   }
   get frame(): number {
     return this.pb.frame;
@@ -341,7 +394,7 @@ class MorphImpl implements Morph {
   get error(): MorphErrorInfo | null {
     return this.lastError;
   }
-  get options(): Readonly<Required<Omit<MorphOptions, 'problem' | 'src'>>> {
+  get options(): Readonly<EngineOptions> {
     return { ...this.opts };
   }
   get disposed(): boolean {
@@ -350,46 +403,92 @@ class MorphImpl implements Morph {
 
   // ------------------------------------------------------------------ loading and solving
 
-  async load(input: ProblemInput): Promise<void> {
-    this.checkAlive();
-    this.fetchAbort?.abort();
-    this.fetchAbort = null;
-    this.pendingFetch = null;
-    let p: Problem;
-    try {
-      p = toProblem(input);
-    } catch (e) {
-      this.fail(e);
-      throw e;
-    }
-    this.setProblem(p);
-    if (this.opts.autoSolve) await this.solveQuietly();
-  }
-
-  async loadUrl(url: string | URL): Promise<void> {
+  async load(input: ProblemInput, pathFile?: PathFileInput): Promise<void> {
     this.checkAlive();
     this.fetchAbort?.abort();
     const abort = new AbortController();
     this.fetchAbort = abort;
-    const gen = ++this.generation;
+    let l: Loaded;
+    try {
+      l = toLoaded(input, document.baseURI);
+    } catch (e) {
+      this.fail(e);
+      throw e;
+    }
+    await this.accept(l, pathFile, abort);
+  }
+
+  async loadUrl(url: string | URL, pathFile?: PathFileInput): Promise<void> {
+    this.checkAlive();
+    this.fetchAbort?.abort();
+    const abort = new AbortController();
+    this.fetchAbort = abort;
+    ++this.generation;
     this.setStatus(`Loading ${String(url)}…`);
     const fetching = fetchProblem(url, abort.signal);
     this.pendingFetch = fetching;
-    let p: Problem;
+    let l: Loaded;
     try {
-      p = await fetching;
+      l = await fetching;
     } catch (e) {
       if (abort.signal.aborted || this.isDisposed) return;
       this.pendingFetch = null;
-      if (gen === this.generation) this.setStatus(null);
+      this.setStatus(null);
       this.fail(e);
       throw e;
     }
     if (abort.signal.aborted || this.isDisposed) return;
+    await this.accept(l, pathFile, abort);
+  }
+
+  /** Take a loaded problem (and its path file); solve it unless the path is given. */
+  private async accept(l: Loaded, pathFile: PathFileInput | undefined, abort: AbortController): Promise<void> {
+    let given: PathResult | null = null;
+    if (pathFile !== undefined) {
+      const reading = this.readPath(pathFile, l, abort.signal);
+      this.pendingFetch = reading;
+      try {
+        given = await reading;
+      } catch (e) {
+        if (abort.signal.aborted || this.isDisposed) return;
+        this.pendingFetch = null;
+        this.setStatus(null);
+        this.fail(e);
+        throw e;
+      }
+      if (abort.signal.aborted || this.isDisposed) return;
+    }
     this.fetchAbort = null;
     this.pendingFetch = null;
-    this.setProblem(p);
-    if (this.opts.autoSolve) await this.solveQuietly();
+    this.setProblem(l, given);
+    if (this.current?.dim === 2 && this.current.detail) void this.buildDetail(this.current, this.problemId);
+    if (given) await this.solveQuietly();
+    else if (this.opts.autoSolve) await this.autoSolve();
+  }
+
+  private async readPath(input: PathFileInput, l: Loaded, signal: AbortSignal): Promise<PathResult> {
+    let data: string | object = input;
+    let name = 'the path file';
+    if (input instanceof URL || (typeof input === 'string' && !input.trimStart().startsWith('{'))) {
+      name = `“${String(input)}”`;
+      data = (await fetchText(input, signal)).text;
+    }
+    try {
+      return readPathFile(data, pathTarget(l));
+    } catch (e) {
+      if (e instanceof PathFileError) throw new MorphError(`${name}: ${e.message}`, e.code);
+      throw e;
+    }
+  }
+
+  /** The automatic solve: now if the element has been on screen, else when it first is. */
+  private async autoSolve(): Promise<void> {
+    if (!this.seen) {
+      this.autoSolvePending = true;
+      this.setStatus('Solves when scrolled into view');
+      return;
+    }
+    await this.solveQuietly();
   }
 
   /** Solve; a superseded solve is not a failure of `load`. */
@@ -401,22 +500,42 @@ class MorphImpl implements Morph {
     }
   }
 
-  private setProblem(p: Problem): void {
-    this.current = p;
+  private setProblem(l: Loaded, given: PathResult | null): void {
+    const dimChanged = this.current?.dim !== l.dim;
+    this.detail.clear();
+    this.current = l;
     this.problemId++;
     this.generation++;
+    this.autoSolvePending = false;
     this.lastError = null;
     this.dom.error.hidden = true;
     this.dom.empty.hidden = true;
-    this.quads = new Uint32Array(p.quads.flat());
-    this.source = new Float64Array(p.keys[0]!.flat());
+    this.quads = new Uint32Array(l.problem.quads.flat());
+    this.source = l.dim === 2 ? new Float64Array(l.problem.keys[0]!.flat()) : new Float64Array(0);
     this.cache = { sig: '', paths: {} };
+    if (given) this.cache = { sig: this.signature(), paths: { physics: given } };
     this.shown = {};
-    this.preview = keysPath(p);
+    this.preview = keysPath(l);
     this.pb.pause();
     this.resumeOnVisible = false;
     this.pb.seek(0);
+    if (dimChanged || !this.panes.length) this.buildPanes();
     this.show();
+  }
+
+  private async buildDetail(l: Loaded & { dim: 2 }, id: number): Promise<void> {
+    try {
+      await this.detail.build(l.problem, l.detail!, l.base, this.views2(), this.opts.wireframe);
+      if (id !== this.problemId || this.isDisposed) return;
+      this.refit();
+      this.element.dataset.detail = 'on';
+    } catch (e) {
+      if (id === this.problemId && !this.isDisposed) this.fail(e, 'Could not build the detailed shape');
+    }
+  }
+
+  private views2(): MorphView[] {
+    return this.panes.flatMap((p) => (p.view2 ? [p.view2] : []));
   }
 
   private signature(): string {
@@ -432,7 +551,7 @@ class MorphImpl implements Morph {
 
   solve(): Promise<PathResult> {
     if (this.isDisposed) return Promise.reject(new MorphError('the widget was disposed', 'disposed'));
-    // A problem file still on its way: solve it once it is here.
+    // A problem or path file still on its way: solve it once it is here.
     const fetching = this.pendingFetch;
     if (fetching)
       return fetching.then(
@@ -443,6 +562,7 @@ class MorphImpl implements Morph {
           throw e;
         },
       );
+    this.autoSolvePending = false;
     // The same solve already running (e.g. the automatic one after a load): share it.
     const key = `${this.signature()}|${this.opts.view}`;
     if (this.running?.key === key) return this.running.promise;
@@ -456,32 +576,28 @@ class MorphImpl implements Morph {
   }
 
   private runSolve(): Promise<PathResult> {
-    const problem = this.current;
-    if (!problem) return Promise.reject(new MorphError('no problem loaded', 'no-problem'));
+    const l = this.current;
+    if (!l) return Promise.reject(new MorphError('no problem loaded', 'no-problem'));
     const sig = this.signature();
     if (this.cache.sig !== sig) this.cache = { sig, paths: {} };
     const gen = ++this.generation;
-    const kinds = kindsOf(this.opts.view);
+    const kinds = this.kinds();
     const missing = kinds.filter((k) => !this.cache.paths[k]);
     const opts = this.solveOptions();
     const t0 = performance.now();
     this.inFlight++;
     if (missing.includes('physics')) this.setStatus('Solving…');
     else if (missing.length) this.setStatus('Computing baselines…');
-    const jobs = missing.map(async (k): Promise<[PathKind, PathResult]> => {
-      if (k === 'physics')
-        return [
-          k,
-          await this.client.solve(problem, opts, (p) => {
-            if (gen !== this.generation) return;
-            this.setStatus(`Solving… level ${p.level + 1} of ${p.nLevels} · ${p.frames} frames`, p.level + 1, p.nLevels);
-            const { level, nLevels, steps, frames, iteration, energy } = p;
-            this.emit('progress', { level, nLevels, steps, frames, iteration, energy });
-          }),
-        ];
-      return [k, await this.client.baseline(problem, opts, k)];
-    });
-    return Promise.all(jobs).then(
+    const job: SolveJob = l.dim === 2 ? { dim: 2, problem: l.problem, options: opts } : { dim: 3, text: l.text, options: opts };
+    const computing = missing.length
+      ? this.solver.compute(job, missing, (p) => {
+          if (gen !== this.generation) return;
+          this.setStatus(`Solving… level ${p.level + 1} of ${p.nLevels} · ${p.frames} frames`, p.level + 1, p.nLevels);
+          const { level, nLevels, steps, frames, iteration, energy } = p;
+          this.emit('progress', { level, nLevels, steps, frames, iteration, energy });
+        })
+      : Promise.resolve([]);
+    return computing.then(
       (done) => {
         this.inFlight--;
         if (this.isDisposed) throw new MorphError('the widget was disposed', 'disposed');
@@ -516,18 +632,21 @@ class MorphImpl implements Morph {
     );
   }
 
-  private fail(e: unknown): void {
+  private fail(e: unknown, what?: string): void {
     if (this.isDisposed) return;
     const info = errorInfo(e);
     this.lastError = info;
     const box = this.dom.error;
     const title = el('strong', '');
     title.textContent =
-      info.code === 'load-failed'
+      what ??
+      (info.code === 'load-failed'
         ? 'Could not load the morph'
         : info.code === 'bad-problem'
           ? 'Not a problem file'
-          : 'Could not solve the morph';
+          : info.code === 'bad-path' || info.code === 'path-mismatch'
+            ? 'Not a path of this problem'
+            : 'Could not solve the morph');
     const msg = el('span', 'am-error-message');
     msg.textContent = info.message;
     const where = [
@@ -576,6 +695,13 @@ class MorphImpl implements Morph {
   private setVisible(v: boolean): void {
     if (this.isDisposed || v === this.visible) return;
     this.visible = v;
+    if (v && !this.seen) {
+      this.seen = true;
+      if (this.autoSolvePending && this.current) {
+        this.setStatus(null);
+        void this.solveQuietly().catch(() => {});
+      }
+    }
     if (!v && this.pb.playing) {
       this.pb.pause();
       this.resumeOnVisible = true;
@@ -587,7 +713,10 @@ class MorphImpl implements Morph {
   }
 
   private onFrame(f: number): void {
-    for (const p of this.panes) p.view.setFrame(f);
+    for (const p of this.panes) {
+      p.view2?.setFrame(f);
+      p.view3?.setFrame(f);
+    }
     this.updateControls();
     const n = this.path?.nFrames ?? 0;
     if (n > 0 && f !== this.lastFrame) {
@@ -598,7 +727,7 @@ class MorphImpl implements Morph {
 
   // ------------------------------------------------------------------ options
 
-  set(options: Partial<Omit<MorphOptions, 'problem' | 'src'>>): void {
+  set(options: Partial<EngineOptions>): void {
     this.checkAlive();
     const before = this.opts;
     this.opts = { ...this.opts, ...stripUndefined(options) };
@@ -618,47 +747,77 @@ class MorphImpl implements Morph {
       o.energy !== before.energy ||
       o.view !== before.view;
     if (needSolve && this.current && o.autoSolve) {
-      const missing = this.cache.sig !== this.signature() || kindsOf(o.view).some((k) => !this.cache.paths[k]);
-      if (missing) void this.solve().catch(() => {});
+      const missing = this.cache.sig !== this.signature() || this.kinds().some((k) => !this.cache.paths[k]);
+      if (missing) void this.autoSolve().catch(() => {});
     }
     if (o.autoplay && !before.autoplay && this.path) this.play();
   }
 
   // ------------------------------------------------------------------ drawing
 
+  /** The paths of the current view (3D has no ARAP: compare is physics and linear blend). */
+  private kinds(): PathKind[] {
+    const k = kindsOf(this.opts.view);
+    return this.current?.dim === 3 ? k.filter((x) => x !== 'arap') : k;
+  }
+
   private mainKind(): PathKind {
-    return this.opts.view === 'compare' ? 'physics' : this.opts.view;
+    return this.opts.view === 'compare' ? 'physics' : this.opts.view === 'arap' && this.current?.dim === 3 ? 'physics' : this.opts.view;
   }
 
   private buildPanes(): void {
-    for (const p of this.panes) disposeView(p.view), p.host.remove();
+    for (const p of this.panes) disposePane(p);
     this.panes = [];
-    const kinds = kindsOf(this.opts.view);
+    const kinds = this.kinds();
+    const three = this.current?.dim === 3;
     for (const kind of kinds) {
       const host = el('div', 'am-view', `view view-${kind}`);
       host.dataset.kind = kind;
       this.dom.views.insertBefore(host, this.dom.status);
-      const view = new MorphView(host);
       let label: HTMLElement | null = null;
+      const pane: Pane = { kind, host, view2: null, view3: null, label, drawn: -1 };
+      if (three) {
+        pane.view3 = new ShellView(host);
+        pane.view3.onDrawn = (f) => (pane.drawn = f);
+      } else {
+        pane.view2 = new MorphView(host);
+        pane.view2.onDrawn = (f) => (pane.drawn = f);
+      }
       if (kinds.length > 1) {
         label = el('div', 'am-label', 'label');
         host.append(label);
+        pane.label = label;
       }
-      const pane: Pane = { kind, host, view, label, drawn: -1 };
-      view.onDrawn = (f) => (pane.drawn = f);
       this.panes.push(pane);
     }
+    if (this.detail.active) this.detail.attach(this.views2(), this.opts.wireframe);
     this.applyStyle();
   }
 
   private applyStyle(): void {
-    for (const p of this.panes) p.view.setStyle({ colour: colourMode(this.opts.colour), wireframe: this.opts.wireframe, onionEvery: 0 });
-    this.dom.legend.hidden = this.opts.colour !== 'strain' || !this.path;
+    for (const p of this.panes) {
+      p.view2?.setStyle({ colour: colourMode(this.opts.colour), wireframe: this.opts.wireframe, onionEvery: 0 });
+      p.view3?.setStyle(this.opts.wireframe || !this.detail.active);
+    }
+    this.detail.setWireframe(this.opts.wireframe);
+    this.dom.legend.hidden = this.opts.colour !== 'strain' || !this.path || this.current?.dim === 3 || this.detail.active;
+  }
+
+  /** Fit every view to the shown paths (and the detailed outlines). */
+  private refit(): void {
+    const shown = this.panes.map((p) => this.cache.paths[p.kind] ?? this.preview).filter((r): r is PathResult => !!r);
+    if (!shown.length || this.current?.dim !== 2) return;
+    let box: Box | undefined;
+    for (const r of shown) box = bounds(r.frames, box);
+    const extra = this.detail.box;
+    if (extra) box = bounds([extra.minX, extra.minY, extra.maxX, extra.maxY], box);
+    for (const p of this.panes) p.view2?.fit(box!);
   }
 
   /** Put the current paths (or the key preview) into the panes. */
   private show(): void {
-    if (!this.current) return;
+    const l = this.current;
+    if (!l) return;
     const shown: [Pane, PathResult][] = [];
     for (const p of this.panes) {
       const r = this.cache.paths[p.kind] ?? this.preview;
@@ -666,13 +825,12 @@ class MorphImpl implements Morph {
       else if (p.label && !p.label.hasChildNodes()) p.label.textContent = `${KIND_TITLE[p.kind]}: computing…`;
     }
     if (!shown.length) return;
-    let box: Box | undefined;
-    for (const [, r] of shown) box = bounds(r.frames, box);
     const nFrames = shown[0]![1].nFrames;
+    const keys3 = l.dim === 3 ? l.problem.keys.map((_, k) => keyFlat(l.problem, k)) : [];
     for (const [p, r] of shown) {
       if (r !== this.preview) this.shown[p.kind] = r;
-      p.view.setData({ quads: this.quads, source: this.source, result: r }, false);
-      p.view.fit(box!);
+      p.view2?.setData({ quads: this.quads, source: this.source, result: r }, false);
+      p.view3?.setData(this.quads, r, keys3, true);
       if (p.label) {
         const t = el('strong', '');
         t.textContent = KIND_TITLE[p.kind];
@@ -682,6 +840,7 @@ class MorphImpl implements Morph {
         p.label.replaceChildren(t, s);
       }
     }
+    this.refit();
     this.pb.setFrames(nFrames);
     this.dom.scrub.max = String(Math.max(0, nFrames - 1));
     this.applyStyle();
@@ -738,8 +897,9 @@ class MorphImpl implements Morph {
     this.pb.onFrame = () => {};
     this.pb.onState = () => {};
     this.io?.disconnect();
-    this.client.dispose();
-    for (const p of this.panes) disposeView(p.view);
+    this.solver.dispose();
+    this.detail.dispose();
+    for (const p of this.panes) disposePane(p);
     this.panes = [];
     this.dom.wrap.remove();
     this.unadopt();
@@ -750,8 +910,16 @@ class MorphImpl implements Morph {
     // Listeners added with on() go at the end of this task, after a last event they may want.
     const offs = this.listeners;
     this.listeners = [];
-    queueMicrotask(() => offs.forEach((off) => off()));
+    queueMicrotask(() => {
+      for (const off of offs) off();
+    });
   }
+}
+
+function disposePane(p: Pane): void {
+  if (p.view2) disposeView(p.view2);
+  p.view3?.dispose();
+  p.host.remove();
 }
 
 /** Free a view and its WebGL context now (not at garbage collection: browsers cap live contexts). */
