@@ -2,7 +2,7 @@
 //   vite build -c vite.lib.config.ts   →  packages/actual-morph/dist/
 //     actual-morph.js              ESM entry (the element + createMorph; three.js bundled in)
 //     assets/worker-[hash].js      the solver's module worker
-//     assets/morph_core_bg-[hash].wasm
+//     assets/morph_core_bg-[hash].wasm  the core (the worker's, and the page's for detail outlines)
 // The declarations come from `tsc -p packages/actual-morph/tsconfig.build.json`.
 //
 // Vite's library mode inlines every asset as a data: URL. A data: worker or wasm would break
@@ -11,6 +11,7 @@
 // Vite anyway. `relativeAssetUrls` then rewrites the two asset references into the plain
 // `new URL('./assets/…', import.meta.url)` form that bundlers (Vite, webpack 5, Parcel,
 // Rollup with its URL plugin) recognise and copy, and that works as is from a static server.
+import { minifySync } from 'rolldown/utils';
 import type { Plugin } from 'vite';
 import { defineConfig } from 'vite';
 
@@ -48,6 +49,21 @@ function relativeAssetUrls(): Plugin {
   };
 }
 
+/**
+ * Vite keeps the whitespace of an ES library build (build.minify only mangles and compresses
+ * it, for the sake of consumers' pure annotations); the entry is also loaded as is by a
+ * plain module script, so it is minified fully here (before the URL rewrite below).
+ */
+function minifyWhitespace(): Plugin {
+  return {
+    name: 'actual-morph:minify-whitespace',
+    generateBundle(_options, bundle) {
+      for (const chunk of Object.values(bundle))
+        if (chunk.type === 'chunk') chunk.code = minifySync(chunk.fileName, chunk.code, { compress: false, mangle: false }).code;
+    },
+  };
+}
+
 export function rewrite(code: string, fileName: string): string {
   // In the entry, assets are under ./assets/; inside assets/worker-*.js, next to it.
   const inAssets = fileName.startsWith('assets/');
@@ -77,7 +93,7 @@ export default defineConfig({
   // Relative asset URLs (`new URL(…, import.meta.url)`), not '/assets/…' from the site root.
   base: './',
   publicDir: false,
-  plugins: [wasmAsFile(), relativeAssetUrls()],
+  plugins: [wasmAsFile(), minifyWhitespace(), relativeAssetUrls()],
   worker: { format: 'es', plugins: () => [wasmAsFile(), relativeAssetUrls()] },
   build: {
     target: 'es2022',
@@ -92,5 +108,8 @@ export default defineConfig({
       formats: ['es'],
       fileName: () => 'actual-morph.js',
     },
+    // The page's own wasm instance (detail outlines) and the worker's are the same file:
+    // the same hashed name in assets/ makes it one file in the package.
+    rolldownOptions: { output: { assetFileNames: 'assets/[name]-[hash][extname]' } },
   },
 });

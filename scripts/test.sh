@@ -95,6 +95,12 @@ tests wasm-chrome cargo_counts env WASM_BINDGEN_USE_BROWSER=1 wasm-pack test --h
 
 if check wasm-build wasm-pack build crates/morph-core --release --target web --out-dir ../../web/pkg; then
   check tsc tsc --noEmit -p .
+  if check lib-build npm run build:lib; then
+    # The package entry imports in plain Node (server-side rendering) without a DOM.
+    check ssr-import node scripts/ssr-import.mjs
+  else
+    skip ssr-import "library build failed"
+  fi
   if check vite-build vite build; then
     tests playwright playwright_counts playwright test
   else

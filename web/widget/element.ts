@@ -327,7 +327,6 @@ export class ActualMorphElement extends Base {
 }
 
 // Typed events: el.addEventListener('solved', (e) => e.detail.path).
-// biome-ignore lint/suspicious/noUnsafeDeclarationMerging: adds typed overloads to the class above
 export interface ActualMorphElement {
   addEventListener<K extends keyof MorphEventMap>(
     type: K,
