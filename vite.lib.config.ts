@@ -11,7 +11,6 @@
 // Vite anyway. `relativeAssetUrls` then rewrites the two asset references into the plain
 // `new URL('./assets/…', import.meta.url)` form that bundlers (Vite, webpack 5, Parcel,
 // Rollup with its URL plugin) recognise and copy, and that works as is from a static server.
-import { minifySync } from 'rolldown/utils';
 import type { Plugin } from 'vite';
 import { defineConfig } from 'vite';
 
@@ -49,21 +48,6 @@ function relativeAssetUrls(): Plugin {
   };
 }
 
-/**
- * Vite keeps the whitespace of an ES library build (build.minify only mangles and compresses
- * it, for the sake of consumers' pure annotations); the entry is also loaded as is by a
- * plain module script, so it is minified fully here (before the URL rewrite below).
- */
-function minifyWhitespace(): Plugin {
-  return {
-    name: 'actual-morph:minify-whitespace',
-    generateBundle(_options, bundle) {
-      for (const chunk of Object.values(bundle))
-        if (chunk.type === 'chunk') chunk.code = minifySync(chunk.fileName, chunk.code, { compress: false, mangle: false }).code;
-    },
-  };
-}
-
 export function rewrite(code: string, fileName: string): string {
   // In the entry, assets are under ./assets/; inside assets/worker-*.js, next to it.
   const inAssets = fileName.startsWith('assets/');
@@ -93,7 +77,7 @@ export default defineConfig({
   // Relative asset URLs (`new URL(…, import.meta.url)`), not '/assets/…' from the site root.
   base: './',
   publicDir: false,
-  plugins: [wasmAsFile(), minifyWhitespace(), relativeAssetUrls()],
+  plugins: [wasmAsFile(), relativeAssetUrls()],
   worker: { format: 'es', plugins: () => [wasmAsFile(), relativeAssetUrls()] },
   build: {
     target: 'es2022',
@@ -101,7 +85,9 @@ export default defineConfig({
     emptyOutDir: true,
     copyPublicDir: false,
     sourcemap: false,
-    // Minified: the file is also meant for a plain <script type="module"> from a static server.
+    // Mangled and compressed; Vite keeps the whitespace of an ES library build (a full
+    // re-print turned string literals into template literals, which webpack's worker
+    // detection does not take).
     minify: true,
     lib: {
       entry: 'web/widget/index.ts',

@@ -1,8 +1,9 @@
 // The npm package as a user gets it: build the library (vite.lib.config.ts + the .d.ts),
 // `npm pack` it, install the tarball into a fresh project outside the repository
 // (tests/consumer/ copied to a temp dir), type-check the user's code against the .d.ts,
-// build it with Vite and no Vite config, and run it — bundled, from plain static files,
-// and from `vite` dev. Takes ~15 s (most of it the library build and the solves).
+// build it with Vite and no Vite config and with webpack 5, and run it — bundled by each,
+// from plain static files, and from `vite` dev. Each page must draw the morph (pixels of the
+// mesh on its canvas) and play it. Takes ~20 s (most of it the library build and the solves).
 import { execFileSync, spawn, type ChildProcess } from 'node:child_process';
 import { cpSync, existsSync, mkdirSync, mkdtempSync, readFileSync, readdirSync, rmSync, statSync, writeFileSync } from 'node:fs';
 import { createServer, type Server } from 'node:http';
@@ -17,6 +18,7 @@ const ROOT = resolve(import.meta.dirname, '..');
 const NODE = process.execPath;
 const VITE = join(ROOT, 'node_modules/vite/bin/vite.js');
 const TSC = join(ROOT, 'node_modules/typescript/bin/tsc');
+const WEBPACK = join(ROOT, 'node_modules/webpack-cli/bin/cli.js');
 const CSP =
   "default-src 'none'; script-src 'self' 'wasm-unsafe-eval'; worker-src 'self'; connect-src 'self'; style-src 'self'; img-src 'self' data:";
 const MIME: Record<string, string> = {
@@ -65,6 +67,22 @@ function freePort(): Promise<number> {
   });
 }
 
+/** Pixels of the element's first canvas that are not the widget's background (the drawn mesh). */
+async function inkPixels(page: Page): Promise<number> {
+  return page.evaluate(() => {
+    const c = (document.querySelector('#el') as ActualMorphElement).shadowRoot!.querySelector('canvas')!;
+    const t = document.createElement('canvas');
+    t.width = c.width;
+    t.height = c.height;
+    const g = t.getContext('2d')!;
+    g.drawImage(c, 0, 0);
+    const d = g.getImageData(0, 0, t.width, t.height).data;
+    let n = 0;
+    for (let i = 0; i < d.length; i += 4) if (Math.abs(d[i]! - 251) + Math.abs(d[i + 1]! - 250) + Math.abs(d[i + 2]! - 247) > 60) n++;
+    return n / (t.width * t.height);
+  });
+}
+
 async function expectSolvedAndPlaying(page: Page): Promise<void> {
   await page.waitForFunction(() => (document.querySelector('#el') as ActualMorphElement).path !== null, undefined, { timeout: 20_000 });
   expect(await page.evaluate(() => (document.querySelector('#el') as ActualMorphElement).nFrames)).toBe(65);
@@ -80,6 +98,8 @@ async function expectSolvedAndPlaying(page: Page): Promise<void> {
       ),
     )
     .toBe(true);
+  // The bar covers a few per cent of the canvas (a blank or failed WebGL draw covers none).
+  await expect.poll(() => inkPixels(page)).toBeGreaterThan(0.02);
 }
 
 test.describe('the packed npm package in a separate project', () => {
@@ -141,6 +161,21 @@ test.describe('the packed npm package in a separate project', () => {
     await expect(page.locator('#api')).toHaveAttribute('data-frame', '64');
     await expect(page.locator('body')).toHaveAttribute('data-element', '65');
     await page.screenshot({ path: `${ARTIFACTS}/widget-consumer-vite.png` });
+    expect(problems).toEqual([]);
+  });
+
+  test('webpack 5 with no package-specific config: worker chunk and wasm emitted; solves and plays under a strict CSP', async ({
+    page,
+  }) => {
+    run(NODE, [WEBPACK, '--config', 'webpack.config.cjs'], dir);
+    const out = readdirSync(join(dir, 'dist-webpack'));
+    expect(out.filter((f) => f.endsWith('.wasm'))).toHaveLength(1); // the page's and the worker's: one file
+    expect(out.filter((f) => f.endsWith('.js')).length).toBeGreaterThanOrEqual(2); // main + the worker chunk
+    const problems = watchProblems(page);
+    await page.goto(`${base}/static/webpack.html`);
+    await expectSolvedAndPlaying(page);
+    await expect(page.locator('body')).toHaveAttribute('data-api', '65', { timeout: 20_000 });
+    await page.screenshot({ path: `${ARTIFACTS}/widget-consumer-webpack.png` });
     expect(problems).toEqual([]);
   });
 
