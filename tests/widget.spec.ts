@@ -129,10 +129,10 @@ test.describe('widget on the docs page', () => {
     await expect.poll(() => advancing(page, 'demo-bar')).toBe(true);
     await page.locator('#demo-bar').screenshot({ path: `${ARTIFACTS}/widget-bar.png` });
 
-    // The gymnast (three keys, 2 × 64 steps) solves in its own worker and plays once on screen.
+    // The gymnast (three keys, 2 × 64 steps) solves in its own worker once on screen, and plays.
+    await page.locator('#demo-gymnast').scrollIntoViewIfNeeded();
     await waitSolved(page, 'demo-gymnast');
     expect(await page.evaluate(() => (document.getElementById('demo-gymnast') as ActualMorphElement).nFrames)).toBe(129);
-    await page.locator('#demo-gymnast').scrollIntoViewIfNeeded();
     await expect.poll(() => advancing(page, 'demo-gymnast')).toBe(true);
     // Off screen, the bar pauses (it still means to play: it resumes when back).
     expect(await advancing(page, 'demo-bar')).toBe(false);
@@ -177,8 +177,15 @@ test.describe('widget on the docs page', () => {
     await expect.poll(() => advancing(page, 'demo-bar')).toBe(true);
     expect(await page.evaluate(() => (document.getElementById('demo-bar') as ActualMorphElement).error)).toBeNull();
 
-    // Each widget has its own worker, and the workers ran under the policy (served with the header).
-    expect(workers.started.length).toBeGreaterThanOrEqual(3);
+    // Each widget that solved has its own worker (the broken one never needed one), and the
+    // workers ran under the policy (served with the header).
+    expect(workers.started.length).toBeGreaterThanOrEqual(2);
+    expect(
+      await page.evaluate(() =>
+        [...document.querySelectorAll('actual-morph')].reduce((n, e) => n + (e as ActualMorphElement).workersStarted, 0),
+      ),
+    ).toBe(workers.started.length);
+    expect(await page.evaluate(() => (document.getElementById('demo-broken') as ActualMorphElement).workersStarted)).toBe(0);
     expect(routed.some((p) => /\/assets\/worker-[\w-]+\.js$/.test(p))).toBe(true);
     expect(await page.evaluate(() => window.__csp)).toEqual([]);
     expect(problems.filter((p) => !p.includes('no-such-'))).toEqual([]);
@@ -356,13 +363,17 @@ test.describe('widget on the docs page', () => {
     const workers = trackWorkers(page);
     await page.goto('/embed.html');
     await waitSolved(page, 'demo-bar');
-    await waitSolved(page, 'demo-gymnast');
+    // Widgets solve once on screen: bring the gymnast and the inline problem into view.
+    for (const id of ['demo-gymnast', 'demo-inline']) {
+      await page.locator(`#${id}`).scrollIntoViewIfNeeded();
+      await waitSolved(page, id);
+    }
     const api = page.locator('#api-box');
     await api.scrollIntoViewIfNeeded();
     await expect(page.locator('#api-log')).toContainText(/solved|frame/, { timeout: 25_000 });
     const before = workers.closed.length;
     const live = page.workers().length;
-    expect(live).toBeGreaterThanOrEqual(5);
+    expect(live).toBeGreaterThanOrEqual(4);
 
     // createMorph(…).dispose(): the worker ends, the drawing goes.
     await page.getByRole('button', { name: 'dispose()' }).click();

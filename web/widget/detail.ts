@@ -35,6 +35,8 @@ export class WidgetDetail {
   private gen = 0;
   /** The image morph's grid is placed (false without images). */
   imageReady = false;
+  /** Called when the image morph is ready to draw. */
+  onImageReady: (() => void) | null = null;
 
   /** Parse, place and build; then (time-sliced) the image grid. Resolves once the outlines draw. */
   async build(problem: Problem, section: DetailSection, base: string, views: MorphView[], wireframe: boolean): Promise<void> {
@@ -127,6 +129,7 @@ export class WidgetDetail {
     if (stats && gen === this.gen && this.layers[0]?.layer === main) {
       this.imageReady = true;
       main.invalidate();
+      this.onImageReady?.();
     }
   }
 

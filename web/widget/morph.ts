@@ -344,6 +344,7 @@ class MorphImpl implements Morph {
     this.pb.onState = () => this.updateControls();
 
     this.updateControls();
+    this.detail.onImageReady = () => this.element.setAttribute('data-detail', 'image');
 
     if (typeof IntersectionObserver !== 'undefined') {
       this.io = new IntersectionObserver((entries) => {
@@ -503,6 +504,7 @@ class MorphImpl implements Morph {
   private setProblem(l: Loaded, given: PathResult | null): void {
     const dimChanged = this.current?.dim !== l.dim;
     this.detail.clear();
+    this.element.removeAttribute('data-detail');
     this.current = l;
     this.problemId++;
     this.generation++;
@@ -528,7 +530,7 @@ class MorphImpl implements Morph {
       await this.detail.build(l.problem, l.detail!, l.base, this.views2(), this.opts.wireframe);
       if (id !== this.problemId || this.isDisposed) return;
       this.refit();
-      this.element.dataset.detail = 'on';
+      if (!this.detail.imageReady) this.element.setAttribute('data-detail', 'outline');
     } catch (e) {
       if (id === this.problemId && !this.isDisposed) this.fail(e, 'Could not build the detailed shape');
     }
@@ -904,6 +906,7 @@ class MorphImpl implements Morph {
     this.dom.wrap.remove();
     this.unadopt();
     this.element.removeAttribute('data-playing');
+    this.element.removeAttribute('data-detail');
     this.cache = { sig: '', paths: {} };
     this.shown = {};
     this.preview = null;

@@ -1,0 +1,195 @@
+// The widget's kinds of morph on its docs page (web/embed.html): a 2D detail morph from the
+// problem file's `detail` section (outline + image morph), a 3D shell problem (physics and
+// linear blend), a precomputed path file played with no worker, and the automatic solve
+// that waits until a widget is first on screen. Screenshots at 1280 and 390 px.
+import { readFileSync } from 'node:fs';
+import { expect, test, type Page } from '@playwright/test';
+import type { ActualMorphElement } from '../web/widget/element';
+import { ARTIFACTS, watchProblems } from './helpers';
+
+const el = (page: Page, id: string) => page.locator(`#${id}`);
+
+async function waitSolved(page: Page, id: string, timeout = 40_000): Promise<void> {
+  await page.waitForFunction((id) => (document.getElementById(id) as ActualMorphElement | null)?.path != null, id, { timeout });
+}
+
+/** Share of the element's first canvas in a colour class: `ink` (not the background), `blue`, `orange`. */
+async function share(page: Page, id: string, what: 'ink' | 'blue' | 'orange', pane = 0): Promise<number> {
+  return page.evaluate(
+    ([id, what, pane]) => {
+      const c = (document.getElementById(id) as ActualMorphElement).shadowRoot!.querySelectorAll('canvas')[pane]!;
+      const t = document.createElement('canvas');
+      t.width = c.width;
+      t.height = c.height;
+      const g = t.getContext('2d')!;
+      g.drawImage(c, 0, 0);
+      const d = g.getImageData(0, 0, t.width, t.height).data;
+      let n = 0;
+      for (let i = 0; i < d.length; i += 4) {
+        const [r, gr, b, a] = [d[i]!, d[i + 1]!, d[i + 2]!, d[i + 3]!];
+        const ink = a > 0 && Math.abs(r - 251) + Math.abs(gr - 250) + Math.abs(b - 247) > 60;
+        if (what === 'ink' ? ink : what === 'blue' ? b > r + 60 && b > gr + 20 : r > 200 && gr > 90 && gr < 200 && b < 90) n++;
+      }
+      return n / (t.width * t.height);
+    },
+    [id, what, pane] as const,
+  );
+}
+
+/** Show frame f of element `id` and wait until it is drawn. */
+async function showFrame(page: Page, id: string, f: number): Promise<void> {
+  await page.evaluate(
+    ([id, f]) => {
+      const e = document.getElementById(id) as ActualMorphElement;
+      e.pause();
+      e.seek(f);
+    },
+    [id, f] as const,
+  );
+  await page.waitForFunction(([id, f]) => (document.getElementById(id) as ActualMorphElement).drawnFrame === f, [id, f] as const);
+  await page.waitForTimeout(100);
+}
+
+test.describe('widget kinds on the docs page', () => {
+  test('a widget off screen does not solve (no worker) until it is scrolled into view', async ({ page }) => {
+    const problems = watchProblems(page);
+    const workers: string[] = [];
+    page.on('worker', (w) => workers.push(w.url()));
+    await page.goto('/embed.html');
+    await waitSolved(page, 'demo-bar');
+    await page.waitForTimeout(1500);
+    const below = await page.evaluate(() => {
+      const e = document.getElementById('demo-shell') as ActualMorphElement;
+      return { top: e.getBoundingClientRect().top, inner: innerHeight, solving: e.solving, path: e.path, workers: e.workersStarted };
+    });
+    expect(below.top).toBeGreaterThan(below.inner);
+    expect(below).toMatchObject({ solving: false, path: null, workers: 0 });
+    await expect(el(page, 'demo-shell').locator('.am-status')).toHaveText('Solves when scrolled into view');
+    // Every worker of the page belongs to a widget that has been on screen.
+    const started = await page.evaluate(() =>
+      [...document.querySelectorAll('actual-morph')].reduce((n, e) => n + (e as ActualMorphElement).workersStarted, 0),
+    );
+    expect(workers.length).toBe(started);
+    const before = workers.length;
+    await el(page, 'demo-shell').scrollIntoViewIfNeeded();
+    await waitSolved(page, 'demo-shell');
+    expect(workers.length).toBeGreaterThan(before);
+    expect(await page.evaluate(() => (document.getElementById('demo-shell') as ActualMorphElement).workersStarted)).toBe(1);
+    expect(problems).toEqual([]);
+  });
+
+  test('detail: the file’s outlines and images are drawn; the image morph turns an orange into porcelain', async ({ page }) => {
+    test.setTimeout(60_000);
+    const problems = watchProblems(page);
+    await page.goto('/embed.html#detail');
+    await el(page, 'demo-detail').scrollIntoViewIfNeeded();
+    await waitSolved(page, 'demo-detail');
+    await expect(el(page, 'demo-detail')).toHaveAttribute('data-detail', 'image', { timeout: 30_000 });
+    expect(await page.evaluate(() => (document.getElementById('demo-detail') as ActualMorphElement).kind)).toBe('detail');
+    await showFrame(page, 'demo-detail', 0);
+    const first = { orange: await share(page, 'demo-detail', 'orange'), blue: await share(page, 'demo-detail', 'blue') };
+    await el(page, 'demo-detail').screenshot({ path: `${ARTIFACTS}/widget-detail-first.png` });
+    await showFrame(page, 'demo-detail', 64);
+    const last = { orange: await share(page, 'demo-detail', 'orange'), blue: await share(page, 'demo-detail', 'blue') };
+    await el(page, 'demo-detail').screenshot({ path: `${ARTIFACTS}/widget-detail-last.png` });
+    await page.locator('#detail').screenshot({ path: `${ARTIFACTS}/widget-detail-1280.png` });
+    // Key A's image (an orange) at the start, key B's (blue-and-white porcelain) at the end.
+    expect(first.orange).toBeGreaterThan(0.05);
+    expect(first.blue).toBeLessThan(0.005);
+    expect(last.blue).toBeGreaterThan(0.03);
+    expect(last.orange).toBeLessThan(0.005);
+    expect(problems).toEqual([]);
+  });
+
+  test('3D shell: solved in the worker, physics beside the linear blend, both drawn', async ({ page }) => {
+    test.setTimeout(90_000);
+    await page.goto('/embed.html#shell');
+    await el(page, 'demo-shell').scrollIntoViewIfNeeded();
+    await waitSolved(page, 'demo-shell', 80_000);
+    const r = await page.evaluate(() => {
+      const e = document.getElementById('demo-shell') as ActualMorphElement;
+      const p = e.paths;
+      return {
+        kind: e.kind,
+        dim: e.path!.dim,
+        nFrames: e.nFrames,
+        panes: e.shadowRoot!.querySelectorAll('canvas').length,
+        physics: p.physics?.energy,
+        linear: p.linear?.energy,
+        directors: e.path!.directors?.length,
+        nNodes: e.path!.nNodes,
+      };
+    });
+    expect(r).toMatchObject({ kind: 'shell', dim: 3, nFrames: 9, panes: 2 });
+    expect(r.directors).toBe(9 * r.nNodes * 3);
+    expect(r.physics!).toBeLessThan(r.linear!);
+    await showFrame(page, 'demo-shell', 4);
+    expect(await share(page, 'demo-shell', 'ink', 0)).toBeGreaterThan(0.03);
+    expect(await share(page, 'demo-shell', 'ink', 1)).toBeGreaterThan(0.03);
+    await page.locator('#shell').screenshot({ path: `${ARTIFACTS}/widget-shell-1280.png` });
+  });
+
+  test('path file: played with no solve and no worker; a path of another problem is refused', async ({ page }) => {
+    const problems = watchProblems(page);
+    const workers: string[] = [];
+    await page.goto('/embed.html');
+    await waitSolved(page, 'demo-bar');
+    await page.waitForTimeout(1500);
+    page.on('worker', (w) => workers.push(w.url()));
+    // A new widget at the top of the page (on screen) with a path file.
+    await page.evaluate(() => {
+      const e = document.createElement('actual-morph');
+      e.id = 'test-path';
+      e.setAttribute('src', 'demos/bar-arch.json');
+      e.setAttribute('path-src', 'demos/widget/bar-arch.path.json');
+      e.setAttribute('controls', '');
+      document.body.prepend(e);
+    });
+    await waitSolved(page, 'test-path');
+    const file = JSON.parse(readFileSync('web/demos/widget/bar-arch.path.json', 'utf8')) as { frames: number[][][]; energy: number };
+    const got = await page.evaluate(() => {
+      const e = document.getElementById('test-path') as ActualMorphElement;
+      return {
+        n: e.nFrames,
+        energy: e.path!.energy,
+        f10: Array.from(e.path!.frames.subarray(10 * 2 * e.path!.nNodes, 11 * 2 * e.path!.nNodes)),
+      };
+    });
+    expect(got.n).toBe(file.frames.length);
+    expect(got.energy).toBe(file.energy);
+    expect(got.f10).toEqual(file.frames[10]!.flat());
+    await showFrame(page, 'test-path', 40);
+    expect(await share(page, 'test-path', 'ink')).toBeGreaterThan(0.02);
+    await page.waitForTimeout(500);
+    expect(workers).toEqual([]);
+    // The docs page's own path widget (the widgets around it may come into view and solve).
+    await page.locator('#path-file').scrollIntoViewIfNeeded();
+    await waitSolved(page, 'demo-path');
+    await page.locator('#path-file').screenshot({ path: `${ARTIFACTS}/widget-path-file-1280.png` });
+    expect(await page.evaluate(() => (document.getElementById('test-path') as ActualMorphElement).workersStarted)).toBe(0);
+    expect(await page.evaluate(() => (document.getElementById('demo-path') as ActualMorphElement).workersStarted)).toBe(0);
+    // The same path on another problem's mesh: refused, named, shown in the box.
+    await page.evaluate(() => document.getElementById('test-path')!.setAttribute('src', 'demos/bar-rot90.json'));
+    await expect(el(page, 'test-path').locator('.am-error')).toBeVisible();
+    await expect(el(page, 'test-path').locator('.am-error-code')).toHaveText('path-mismatch');
+    expect(await page.evaluate(() => (document.getElementById('test-path') as ActualMorphElement).workersStarted)).toBe(0);
+    expect(problems).toEqual([]);
+  });
+
+  test('the new kinds on a phone (390 px): each section fits the screen', async ({ page }) => {
+    const width = 390;
+    test.setTimeout(90_000);
+    await page.setViewportSize({ width, height: 900 });
+    await page.goto('/embed.html');
+    for (const id of ['detail', 'shell', 'path-file']) {
+      const section = page.locator(`#${id}`);
+      await section.scrollIntoViewIfNeeded();
+      const w = section.locator('actual-morph');
+      await page.waitForFunction((e) => (e as ActualMorphElement).path != null, await w.elementHandle(), { timeout: 80_000 });
+      await page.waitForTimeout(id === 'detail' ? 2500 : 800);
+      const box = (await section.boundingBox())!;
+      expect(box.width).toBeLessThanOrEqual(width);
+      await section.screenshot({ path: `${ARTIFACTS}/widget-${id}-${width}.png` });
+    }
+  });
+});
