@@ -2,7 +2,8 @@
 import './styles.css';
 import './ui/ui.css';
 import { DEMOS, demo } from './demos/index';
-import { DetailController, type DetailSnapshot } from './detail/index';
+import { DetailController } from './detail/index';
+import { type DetailSection, readDetailSection, withDetailSection } from './detail/problem-section';
 import type { DetailDemoSpec } from './demos/detail-demos';
 import { Editor, type ChangeMode } from './editor/editor';
 import { editorMessage } from './editor/messages';
@@ -33,8 +34,8 @@ type Mode = 'morph' | 'compare' | 'edit';
 
 /** Steps per segment while dragging. */
 const LIVE_STEPS = 16;
-/** The user's outlines and images in IndexedDB (web/ui/idb.ts). */
-const DETAIL_KEY = 'detail/v1';
+/** The user's outlines and images in IndexedDB (web/ui/idb.ts): the problem file's `detail` section. */
+const DETAIL_KEY = 'detail/v2';
 
 interface Display {
   colour: ColourMode;
@@ -706,15 +707,17 @@ function bindControls(): void {
     open.value = '';
     if (!f) return;
     let p: Problem;
+    let section: DetailSection | null;
     try {
-      p = await readProblemFile(client, await readText(f));
+      const text = await readText(f);
+      p = await readProblemFile(client, text);
+      section = readDetailSection((JSON.parse(text) as { detail?: unknown }).detail, p.keys.length);
     } catch (e) {
       banner(`Cannot open “${f.name}”: ${e instanceof Error ? e.message : String(e)}. Your project is unchanged.`, 'error', 'file');
       return;
     }
     bannerBox.clear('file');
-    void detail.loadDemo(null, p);
-    saveDetail();
+    void (section ? detail.loadSection(section, p) : detail.loadDemo(null, p)).then(saveDetail);
     editor.history.push(editor.project);
     editor.load(M.fromProblem(p));
     demoId = null;
@@ -724,10 +727,11 @@ function bindControls(): void {
     autosave();
     await solveFull();
   });
-  $('#save').addEventListener('click', () => {
+  $('#save').addEventListener('click', async () => {
     const p = M.toProblem(editor.project);
     if (M.isIncomplete(p)) return banner(`Not saved: ${p.message}`, 'info');
-    download(`${demoId ?? 'morph'}.problem.json`, JSON.stringify(problemToJson({ ...p, energy: options.energy ?? 'paper' }), null, 1));
+    const file = withDetailSection(problemToJson({ ...p, energy: options.energy ?? 'paper' }), await detail.section());
+    download(`${demoId ?? 'morph'}.problem.json`, JSON.stringify(file, null, 1));
   });
   bindExports({
     view,
@@ -746,8 +750,8 @@ function bindControls(): void {
  * preview and a solve), and the user's outlines and images (or the demo's).
  */
 async function resume(problem: Problem, spec: DetailDemoSpec | undefined): Promise<void> {
-  const [path, snap] = await Promise.all([loadPath(problem, options), idb.get<DetailSnapshot>(DETAIL_KEY)]);
-  if (snap) void detail.restore(snap, problem);
+  const [path, snap] = await Promise.all([loadPath(problem, options), idb.get<DetailSection>(DETAIL_KEY)]);
+  if (snap) void detail.loadSection(snap, problem);
   else if (spec) void detail.loadDemo(spec, problem);
   if (path) {
     accept(path, problem, true);
@@ -771,7 +775,7 @@ async function resume(problem: Problem, spec: DetailDemoSpec | undefined): Promi
 
 /** Keep the user's outlines and images with the autosave (none for a demo's). */
 function saveDetail(): void {
-  void idb.put(DETAIL_KEY, detail.snapshot());
+  void detail.section().then((s) => idb.put(DETAIL_KEY, s));
 }
 detail.onUserChange = saveDetail;
 

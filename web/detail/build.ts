@@ -18,6 +18,8 @@ export interface Built {
   detail: Detail;
   /** Per key, the outline as used and its image rect. */
   placed: { rings: Rings; rect: Box }[];
+  /** Per key, the fit's scale adjustment (1 as drawn). */
+  scale: number[];
 }
 
 /** Fit mode's scale tries for a key whose outline the mesh does not cover (±9 %). */
@@ -57,7 +59,7 @@ export function buildMaps(core: Core, problem: Problem, outlines: Outline[], pla
         new Uint32Array(placed.map((o) => o.rings.length)),
         JSON.stringify({ resolution }),
       );
-      return { detail, placed };
+      return { detail, placed, scale };
     } catch (e) {
       const de = detailError(e);
       const k = de.key;

@@ -10,14 +10,16 @@ import type { Problem } from '../solver/problem';
 import { DetailError, detailError, loadCore, type Core, type Detail, type Rings } from './core';
 import type { GridStats, KeyImage } from './image-morph';
 import { drawOutline } from './draw';
+import { buildMaps, placeOutline } from './build';
 import { DetailLayer, type LayerStyle } from './layer';
-import { areaCentroid, fitRings, parseSvgOutline, ringsBox } from './svg';
+import { type DetailSection, svgDocument } from './problem-section';
+import { parseSvgOutline, ringsBox } from './svg';
 
 interface Slot {
-  /** As imported (world units, y up) and where its image goes. */
-  source: { name: string; rings: Rings; rect: Box; warnings: string[]; exact?: boolean } | null;
-  /** `file`: the imported file, kept for the autosave. */
-  image: { name: string; image: TexImageSource; file?: Blob } | null;
+  /** As imported (world units, y up), where its image goes, and the SVG text (for the file). */
+  source: { name: string; rings: Rings; rect: Box; warnings: string[]; exact?: boolean; text: string } | null;
+  /** `file`: the imported file; `url`: where a file's section had it (both kept for Save and the autosave). */
+  image: { name: string; image: TexImageSource; file?: Blob; url?: string } | null;
   error: string | null;
 }
 
@@ -61,28 +63,32 @@ function fmtInt(n: number): string {
   return n.toLocaleString('en-US').replace(/,/g, ' ');
 }
 
-/** Image (file) → a decoded image. */
-function loadImage(file: Blob): Promise<HTMLImageElement> {
+/** Image (a file, or a URL) → a decoded image. */
+function loadImage(from: Blob | string): Promise<HTMLImageElement> {
   return new Promise((resolve, reject) => {
-    const url = URL.createObjectURL(file);
+    const url = typeof from === 'string' ? from : URL.createObjectURL(from);
+    const done = () => typeof from !== 'string' && URL.revokeObjectURL(url);
     const img = new Image();
     img.onload = () => {
-      URL.revokeObjectURL(url);
+      done();
       resolve(img);
     };
     img.onerror = () => {
-      URL.revokeObjectURL(url);
+      done();
       reject(new Error('the file is not an image the browser can read'));
     };
     img.src = url;
   });
 }
 
-/** The user's outlines and images per key (not a demo's), as the autosave keeps them. */
-export interface DetailSnapshot {
-  placement: 'drawn' | 'fit';
-  resolution: number;
-  slots: { source: Slot['source']; image: { name: string; file: Blob } | null }[];
+/** A file's bytes as a data: URL (an image in the problem file). */
+function dataUrl(file: Blob): Promise<string> {
+  return new Promise((resolve, reject) => {
+    const r = new FileReader();
+    r.onerror = () => reject(new Error('could not read the image'));
+    r.onload = () => resolve(String(r.result));
+    r.readAsDataURL(file);
+  });
 }
 
 export class DetailController {
@@ -331,31 +337,52 @@ export class DetailController {
     for (const m of this.mirrors) m.layer.setStyle({ ...s, image: false });
   }
 
-  /** The user's outlines and images, or null if there are none (nothing, or a demo's). */
-  snapshot(): DetailSnapshot | null {
-    if (this.paint || !this.slots.some((s) => s.source || s.image)) return null;
-    return {
-      placement: this.placement,
-      resolution: this.resolution,
-      slots: this.slots.map((s) => ({ source: s.source, image: s.image?.file ? { name: s.image.name, file: s.image.file } : null })),
-    };
+  /**
+   * The user's outlines and images as the problem file's `detail` section (images as data:
+   * URLs, or the URL a file gave), or null if there are none (nothing, or a demo's).
+   */
+  async section(): Promise<DetailSection | null> {
+    if (this.paint || !this.slots.some((s) => s.source)) return null;
+    const keys = await Promise.all(
+      this.slots.map(async (s) => {
+        if (!s.source) return null;
+        const k: DetailSection['keys'][number] = { svg: s.source.text, name: s.source.name };
+        if (s.source.exact) k.exact = true;
+        const url = s.image?.url ?? (s.image?.file ? await dataUrl(s.image.file) : undefined);
+        if (url) {
+          k.image = url;
+          k.imageName = s.image!.name;
+        }
+        return k;
+      }),
+    );
+    // A half-imported detail (a key without outline) is not a section yet.
+    if (keys.some((k) => k === null)) return null;
+    return { keys: keys as DetailSection['keys'], resolution: this.resolution, placement: this.placement };
   }
 
-  /** Bring back a snapshot for `problem` (ignored if its key count differs). */
-  async restore(snap: DetailSnapshot, problem: Problem): Promise<void> {
-    if (snap.slots.length !== problem.keys.length) return;
+  /** Bring back a problem file's (or the autosave's) `detail` section for `problem`; image URLs relative to `base`. */
+  async loadSection(section: DetailSection, problem: Problem, base = document.baseURI): Promise<void> {
+    if (section.keys.length !== problem.keys.length) return;
     await this.loadDemo(null, problem);
-    this.placement = snap.placement === 'fit' ? 'fit' : 'drawn';
-    this.resolution = snap.resolution;
+    this.placement = section.placement === 'fit' ? 'fit' : 'drawn';
+    this.resolution = section.resolution ?? DEFAULT_RESOLUTION;
     (this.host.querySelector('#detail-res') as HTMLSelectElement).value = String(this.resolution);
     (this.host.querySelector('#detail-place') as HTMLSelectElement).value = this.placement;
-    for (const [k, s] of snap.slots.entries()) {
-      this.slots[k]!.source = s.source;
-      if (s.image) {
+    const c = await this.loadCore();
+    for (const [k, key] of section.keys.entries()) {
+      if (!this.setOutline(c, k, key.name ?? `key ${keyName(k)} outline`, svgDocument(key.svg))) continue;
+      if (key.exact) this.slots[k]!.source!.exact = true;
+      if (key.image) {
+        const url = new URL(key.image, base).href;
         try {
-          this.slots[k]!.image = { name: s.image.name, image: await loadImage(s.image.file), file: s.image.file };
+          this.slots[k]!.image = {
+            name: key.imageName ?? (url.startsWith('data:') ? 'image' : url.split('/').pop()!),
+            image: await loadImage(url),
+            url,
+          };
         } catch {
-          // An image the browser no longer decodes: the outline still comes back.
+          // An image the browser cannot decode (or reach): the outline still comes back.
         }
       }
     }
@@ -372,7 +399,7 @@ export class DetailController {
     const slot = this.slots[k]!;
     try {
       const o = parseSvgOutline(c, text);
-      slot.source = { name, rings: o.rings, rect: o.viewBox ?? ringsBox(o.rings), warnings: o.warnings };
+      slot.source = { name, rings: o.rings, rect: o.viewBox ?? ringsBox(o.rings), warnings: o.warnings, text };
       slot.error = null;
       return true;
     } catch (e) {
@@ -435,18 +462,11 @@ export class DetailController {
     }
   }
 
-  /** Key k's outline as used (placed as drawn, or fitted onto the key's mesh) and its image rect. */
+  /** Key k's outline as used (placed as drawn, or fitted onto the key's mesh, with the fit's scale) and its image rect. */
   private placed(k: number): { rings: Rings; rect: Box } | null {
     const s = this.slots[k]?.source;
     if (!s || !this.problem) return null;
-    if (this.placement === 'drawn' || s.exact) return { rings: s.rings, rect: s.rect };
-    // The mesh of key k as one region: its quads' area and centroid.
-    const key = this.problem.keys[k]!;
-    const quads = this.problem.quads.map((q) => new Float64Array(q.flatMap((n) => key[n]!)));
-    const target = areaCentroid(quads);
-    const map = fitRings(s.rings, { ...target, area: target.area * (this.fitScale[k] ?? 1) ** 2 });
-    const r = map(new Float64Array([s.rect.minX, s.rect.minY, s.rect.maxX, s.rect.maxY]));
-    return { rings: s.rings.map(map), rect: { minX: r[0]!, minY: r[1]!, maxX: r[2]!, maxY: r[3]! } };
+    return placeOutline(this.problem, k, s, this.placement, this.fitScale[k] ?? 1);
   }
 
   private setDetail(d: Detail | null): void {
@@ -482,41 +502,18 @@ export class DetailController {
     if (!force && fingerprint === this.builtFor) return;
     const c = await this.loadCore();
     const t0 = performance.now();
-    const attempt = () => {
-      const placed = this.slots.map((_, k) => this.placed(k)!);
-      const pts: number[] = [];
-      const sizes: number[] = [];
-      for (const o of placed) for (const r of o.rings) pts.push(...r), sizes.push(r.length / 2);
-      const d = c.buildDetail(
-        new Uint32Array(p.quads.flat()),
-        new Float64Array(p.keys.flat(2)),
-        p.keys.length,
-        new Float64Array(pts),
-        new Uint32Array(sizes),
-        new Uint32Array(placed.map((o) => o.rings.length)),
-        JSON.stringify({ resolution: this.resolution }),
-      );
-      return { d, placed };
-    };
     try {
       // Fit mode: area and centre matched to the mesh's, then the scale of a key whose
-      // outline the mesh does not cover adjusted by up to ±9 %.
-      this.fitScale = this.slots.map(() => 1);
-      const tries = this.slots.map(() => 0);
-      const SCALES = [1, 0.97, 1.03, 0.94, 1.06, 0.91, 1.09];
-      let built: ReturnType<typeof attempt> | null = null;
-      for (;;) {
-        try {
-          built = attempt();
-          break;
-        } catch (e) {
-          const de = detailError(e);
-          const k = de.key;
-          if (this.placement !== 'fit' || de.code !== 'outline-not-covered' || k === undefined || ++tries[k]! >= SCALES.length) throw de;
-          this.fitScale[k] = SCALES[tries[k]!]!;
-        }
-      }
-      const { d, placed } = built;
+      // outline the mesh does not cover adjusted by up to ±9 % (web/detail/build.ts).
+      const built = buildMaps(
+        c,
+        p,
+        this.slots.map((s) => s.source!),
+        this.placement,
+        this.resolution,
+      );
+      this.fitScale = built.scale;
+      const { detail: d, placed } = built;
       const ms = performance.now() - t0;
       this.builtFor = fingerprint;
       this.debug.builds++;
