@@ -4,23 +4,9 @@
 // the detailed shape — the core's file parser accepts the section.
 import { readFileSync } from 'node:fs';
 import { expect, test, type Page } from '@playwright/test';
-import { openApp, solved, watchProblems } from './helpers';
+import { openApp, solidPng, solved, watchProblems } from './helpers';
 
 const demoFile = (name: string) => readFileSync(new URL(`../web/demos/${name}`, import.meta.url), 'utf8');
-
-async function png(page: Page, colour: string): Promise<Buffer> {
-  return Buffer.from(
-    await page.evaluate((colour) => {
-      const c = document.createElement('canvas');
-      c.width = c.height = 32;
-      const g = c.getContext('2d')!;
-      g.fillStyle = colour;
-      g.fillRect(0, 0, 32, 32);
-      return c.toDataURL('image/png').split(',')[1]!;
-    }, colour),
-    'base64',
-  );
-}
 
 async function expectDetail(page: Page): Promise<void> {
   await expect(page.locator('body')).toHaveAttribute('data-detail', 'on', { timeout: 20_000 });
@@ -38,8 +24,8 @@ test('imported outlines and images survive a reload, are saved in the problem fi
   await solved(page, 2, 30_000);
   for (const [k, name] of ['figure-a.svg', 'figure-b.svg'].entries())
     await page.setInputFiles(`#detail-outline-${k}`, { name, mimeType: 'image/svg+xml', buffer: Buffer.from(demoFile(name)) });
-  await page.setInputFiles('#detail-image-0', { name: 'red.png', mimeType: 'image/png', buffer: await png(page, '#ff0000') });
-  await page.setInputFiles('#detail-image-1', { name: 'blue.png', mimeType: 'image/png', buffer: await png(page, '#0000ff') });
+  await page.setInputFiles('#detail-image-0', { name: 'red.png', mimeType: 'image/png', buffer: await solidPng(page, '#ff0000', 32) });
+  await page.setInputFiles('#detail-image-1', { name: 'blue.png', mimeType: 'image/png', buffer: await solidPng(page, '#0000ff', 32) });
   await expectDetail(page);
   // The autosave is written as the section is ready (a data: URL per image).
   await page.waitForTimeout(500);

@@ -101,3 +101,29 @@ export async function solidPng(page: Page, colour: string, size = 64): Promise<B
   );
   return Buffer.from(b64, 'base64');
 }
+
+/**
+ * Share of the pixels of canvas `pane` in the shadow root of element `#id` (a widget) in a
+ * colour class: `ink` (anything but the widget's background #fbfaf7), `blue`, `orange`.
+ */
+export async function widgetCanvasShare(page: Page, id: string, what: 'ink' | 'blue' | 'orange' = 'ink', pane = 0): Promise<number> {
+  return page.evaluate(
+    ([id, what, pane]) => {
+      const c = document.getElementById(id)!.shadowRoot!.querySelectorAll('canvas')[pane]!;
+      const t = document.createElement('canvas');
+      t.width = c.width;
+      t.height = c.height;
+      const g = t.getContext('2d')!;
+      g.drawImage(c, 0, 0);
+      const d = g.getImageData(0, 0, t.width, t.height).data;
+      let n = 0;
+      for (let i = 0; i < d.length; i += 4) {
+        const [r, gr, b, a] = [d[i]!, d[i + 1]!, d[i + 2]!, d[i + 3]!];
+        const ink = a > 0 && Math.abs(r - 251) + Math.abs(gr - 250) + Math.abs(b - 247) > 60;
+        if (what === 'ink' ? ink : what === 'blue' ? b > r + 60 && b > gr + 20 : r > 200 && gr > 90 && gr < 200 && b < 90) n++;
+      }
+      return n / (t.width * t.height);
+    },
+    [id, what, pane] as const,
+  );
+}

@@ -5,7 +5,7 @@
 import { readFileSync } from 'node:fs';
 import { expect, test, type Page } from '@playwright/test';
 import type { ActualMorphElement } from '../web/widget/element';
-import { ARTIFACTS, watchProblems } from './helpers';
+import { ARTIFACTS, watchProblems, widgetCanvasShare } from './helpers';
 
 const el = (page: Page, id: string) => page.locator(`#${id}`);
 
@@ -13,28 +13,7 @@ async function waitSolved(page: Page, id: string, timeout = 40_000): Promise<voi
   await page.waitForFunction((id) => (document.getElementById(id) as ActualMorphElement | null)?.path != null, id, { timeout });
 }
 
-/** Share of the element's first canvas in a colour class: `ink` (not the background), `blue`, `orange`. */
-async function share(page: Page, id: string, what: 'ink' | 'blue' | 'orange', pane = 0): Promise<number> {
-  return page.evaluate(
-    ([id, what, pane]) => {
-      const c = (document.getElementById(id) as ActualMorphElement).shadowRoot!.querySelectorAll('canvas')[pane]!;
-      const t = document.createElement('canvas');
-      t.width = c.width;
-      t.height = c.height;
-      const g = t.getContext('2d')!;
-      g.drawImage(c, 0, 0);
-      const d = g.getImageData(0, 0, t.width, t.height).data;
-      let n = 0;
-      for (let i = 0; i < d.length; i += 4) {
-        const [r, gr, b, a] = [d[i]!, d[i + 1]!, d[i + 2]!, d[i + 3]!];
-        const ink = a > 0 && Math.abs(r - 251) + Math.abs(gr - 250) + Math.abs(b - 247) > 60;
-        if (what === 'ink' ? ink : what === 'blue' ? b > r + 60 && b > gr + 20 : r > 200 && gr > 90 && gr < 200 && b < 90) n++;
-      }
-      return n / (t.width * t.height);
-    },
-    [id, what, pane] as const,
-  );
-}
+const share = widgetCanvasShare;
 
 /** Show frame f of element `id` and wait until it is drawn. */
 async function showFrame(page: Page, id: string, f: number): Promise<void> {
@@ -51,13 +30,18 @@ async function showFrame(page: Page, id: string, f: number): Promise<void> {
 }
 
 test.describe('widget kinds on the docs page', () => {
-  test('a widget off screen does not solve (no worker) until it is scrolled into view', async ({ page }) => {
+  test('on a phone (390 px): a widget off screen does not solve (no worker) until scrolled into view; each new kind fits', async ({
+    page,
+  }) => {
+    test.setTimeout(90_000);
+    const width = 390;
+    await page.setViewportSize({ width, height: 900 });
     const problems = watchProblems(page);
     const workers: string[] = [];
     page.on('worker', (w) => workers.push(w.url()));
     await page.goto('/embed.html');
     await waitSolved(page, 'demo-bar');
-    await page.waitForTimeout(1500);
+    await page.waitForTimeout(1000);
     const below = await page.evaluate(() => {
       const e = document.getElementById('demo-shell') as ActualMorphElement;
       return { top: e.getBoundingClientRect().top, inner: innerHeight, solving: e.solving, path: e.path, workers: e.workersStarted };
@@ -66,14 +50,21 @@ test.describe('widget kinds on the docs page', () => {
     expect(below).toMatchObject({ solving: false, path: null, workers: 0 });
     await expect(el(page, 'demo-shell').locator('.am-status')).toHaveText('Solves when scrolled into view');
     // Every worker of the page belongs to a widget that has been on screen.
-    const started = await page.evaluate(() =>
-      [...document.querySelectorAll('actual-morph')].reduce((n, e) => n + (e as ActualMorphElement).workersStarted, 0),
-    );
-    expect(workers.length).toBe(started);
+    const started = () =>
+      page.evaluate(() => [...document.querySelectorAll('actual-morph')].reduce((n, e) => n + (e as ActualMorphElement).workersStarted, 0));
+    expect(workers.length).toBe(await started());
     const before = workers.length;
-    await el(page, 'demo-shell').scrollIntoViewIfNeeded();
-    await waitSolved(page, 'demo-shell');
+    for (const id of ['detail', 'shell', 'path-file']) {
+      const section = page.locator(`#${id}`);
+      await section.scrollIntoViewIfNeeded();
+      const w = section.locator('actual-morph');
+      await page.waitForFunction((e) => (e as ActualMorphElement).path != null, await w.elementHandle(), { timeout: 80_000 });
+      await page.waitForTimeout(id === 'detail' ? 2000 : 500);
+      expect((await section.boundingBox())!.width).toBeLessThanOrEqual(width);
+      await section.screenshot({ path: `${ARTIFACTS}/widget-${id}-${width}.png` });
+    }
     expect(workers.length).toBeGreaterThan(before);
+    expect(workers.length).toBe(await started());
     expect(await page.evaluate(() => (document.getElementById('demo-shell') as ActualMorphElement).workersStarted)).toBe(1);
     expect(problems).toEqual([]);
   });
@@ -174,22 +165,5 @@ test.describe('widget kinds on the docs page', () => {
     await expect(el(page, 'test-path').locator('.am-error-code')).toHaveText('path-mismatch');
     expect(await page.evaluate(() => (document.getElementById('test-path') as ActualMorphElement).workersStarted)).toBe(0);
     expect(problems).toEqual([]);
-  });
-
-  test('the new kinds on a phone (390 px): each section fits the screen', async ({ page }) => {
-    const width = 390;
-    test.setTimeout(90_000);
-    await page.setViewportSize({ width, height: 900 });
-    await page.goto('/embed.html');
-    for (const id of ['detail', 'shell', 'path-file']) {
-      const section = page.locator(`#${id}`);
-      await section.scrollIntoViewIfNeeded();
-      const w = section.locator('actual-morph');
-      await page.waitForFunction((e) => (e as ActualMorphElement).path != null, await w.elementHandle(), { timeout: 80_000 });
-      await page.waitForTimeout(id === 'detail' ? 2500 : 800);
-      const box = (await section.boundingBox())!;
-      expect(box.width).toBeLessThanOrEqual(width);
-      await section.screenshot({ path: `${ARTIFACTS}/widget-${id}-${width}.png` });
-    }
   });
 });

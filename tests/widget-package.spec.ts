@@ -12,7 +12,7 @@ import { tmpdir } from 'node:os';
 import { extname, join, normalize, resolve } from 'node:path';
 import { expect, test, type Page } from '@playwright/test';
 import type { ActualMorphElement } from '../web/widget/element';
-import { ARTIFACTS, watchProblems } from './helpers';
+import { ARTIFACTS, watchProblems, widgetCanvasShare } from './helpers';
 
 const ROOT = resolve(import.meta.dirname, '..');
 const NODE = process.execPath;
@@ -44,7 +44,10 @@ function serve(root: string): Promise<Server> {
     const url = new URL(req.url ?? '/', 'http://x');
     let path = decodeURIComponent(url.pathname);
     let from = join(root, 'dist');
-    if (path.startsWith('/static/')) (from = root), (path = path.slice('/static'.length));
+    if (path.startsWith('/static/')) {
+      from = root;
+      path = path.slice('/static'.length);
+    }
     if (path.endsWith('/')) path += 'index.html';
     const file = normalize(join(from, path));
     if (!file.startsWith(from) || !existsSync(file) || !statSync(file).isFile()) {
@@ -67,22 +70,6 @@ function freePort(): Promise<number> {
   });
 }
 
-/** Pixels of the element's first canvas that are not the widget's background (the drawn mesh). */
-async function inkPixels(page: Page): Promise<number> {
-  return page.evaluate(() => {
-    const c = (document.querySelector('#el') as ActualMorphElement).shadowRoot!.querySelector('canvas')!;
-    const t = document.createElement('canvas');
-    t.width = c.width;
-    t.height = c.height;
-    const g = t.getContext('2d')!;
-    g.drawImage(c, 0, 0);
-    const d = g.getImageData(0, 0, t.width, t.height).data;
-    let n = 0;
-    for (let i = 0; i < d.length; i += 4) if (Math.abs(d[i]! - 251) + Math.abs(d[i + 1]! - 250) + Math.abs(d[i + 2]! - 247) > 60) n++;
-    return n / (t.width * t.height);
-  });
-}
-
 async function expectSolvedAndPlaying(page: Page): Promise<void> {
   await page.waitForFunction(() => (document.querySelector('#el') as ActualMorphElement).path !== null, undefined, { timeout: 20_000 });
   expect(await page.evaluate(() => (document.querySelector('#el') as ActualMorphElement).nFrames)).toBe(65);
@@ -99,7 +86,7 @@ async function expectSolvedAndPlaying(page: Page): Promise<void> {
     )
     .toBe(true);
   // The bar covers a few per cent of the canvas (a blank or failed WebGL draw covers none).
-  await expect.poll(() => inkPixels(page)).toBeGreaterThan(0.02);
+  await expect.poll(() => widgetCanvasShare(page, 'el')).toBeGreaterThan(0.02);
 }
 
 test.describe('the packed npm package in a separate project', () => {

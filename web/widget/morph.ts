@@ -409,6 +409,7 @@ class MorphImpl implements Morph {
     this.fetchAbort?.abort();
     const abort = new AbortController();
     this.fetchAbort = abort;
+    this.pendingFetch = null;
     let l: Loaded;
     try {
       l = toLoaded(input, document.baseURI);
@@ -426,38 +427,38 @@ class MorphImpl implements Morph {
     this.fetchAbort = abort;
     ++this.generation;
     this.setStatus(`Loading ${String(url)}…`);
-    const fetching = fetchProblem(url, abort.signal);
-    this.pendingFetch = fetching;
-    let l: Loaded;
+    const l = await this.settle(fetchProblem(url, abort.signal), abort);
+    if (l) await this.accept(l, pathFile, abort);
+  }
+
+  /**
+   * Wait for a file of the load `abort` belongs to (solve() waits for it too): undefined when
+   * a newer load or dispose made it moot; a failure is shown in the box and rethrown.
+   */
+  private async settle<T>(p: Promise<T>, abort: AbortController): Promise<T | undefined> {
+    this.pendingFetch = p;
+    const moot = () => {
+      if (this.pendingFetch === p) this.pendingFetch = null;
+      return abort.signal.aborted || this.isDisposed;
+    };
     try {
-      l = await fetching;
+      const v = await p;
+      return moot() ? undefined : v;
     } catch (e) {
-      if (abort.signal.aborted || this.isDisposed) return;
-      this.pendingFetch = null;
+      if (moot()) return undefined;
       this.setStatus(null);
       this.fail(e);
       throw e;
     }
-    if (abort.signal.aborted || this.isDisposed) return;
-    await this.accept(l, pathFile, abort);
   }
 
   /** Take a loaded problem (and its path file); solve it unless the path is given. */
   private async accept(l: Loaded, pathFile: PathFileInput | undefined, abort: AbortController): Promise<void> {
     let given: PathResult | null = null;
     if (pathFile !== undefined) {
-      const reading = this.readPath(pathFile, l, abort.signal);
-      this.pendingFetch = reading;
-      try {
-        given = await reading;
-      } catch (e) {
-        if (abort.signal.aborted || this.isDisposed) return;
-        this.pendingFetch = null;
-        this.setStatus(null);
-        this.fail(e);
-        throw e;
-      }
-      if (abort.signal.aborted || this.isDisposed) return;
+      const r = await this.settle(this.readPath(pathFile, l, abort.signal), abort);
+      if (!r) return;
+      given = r;
     }
     this.fetchAbort = null;
     this.pendingFetch = null;
