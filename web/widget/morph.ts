@@ -437,15 +437,18 @@ class MorphImpl implements Morph {
    */
   private async settle<T>(p: Promise<T>, abort: AbortController): Promise<T | undefined> {
     this.pendingFetch = p;
+    // Kept pending until the problem is set (accept()), so a solve() waiting on it finds it.
     const moot = () => {
-      if (this.pendingFetch === p) this.pendingFetch = null;
-      return abort.signal.aborted || this.isDisposed;
+      const m = abort.signal.aborted || this.isDisposed;
+      if (m && this.pendingFetch === p) this.pendingFetch = null;
+      return m;
     };
     try {
       const v = await p;
       return moot() ? undefined : v;
     } catch (e) {
       if (moot()) return undefined;
+      if (this.pendingFetch === p) this.pendingFetch = null;
       this.setStatus(null);
       this.fail(e);
       throw e;
