@@ -118,6 +118,25 @@ test.describe('widget kinds on the docs page', () => {
     expect(await share(page, 'demo-shell', 'ink', 0)).toBeGreaterThan(0.03);
     expect(await share(page, 'demo-shell', 'ink', 1)).toBeGreaterThan(0.03);
     await page.locator('#shell').screenshot({ path: `${ARTIFACTS}/widget-shell-1280.png` });
+    // The solved 3D path as a path file (directors included): played by a new widget with no worker.
+    const replay = await page.evaluate(async () => {
+      const solved = document.getElementById('demo-shell') as ActualMorphElement;
+      const e = document.createElement('actual-morph') as ActualMorphElement;
+      e.id = 'test-shell-path';
+      e.pathFile = solved.path!.pathJson;
+      e.setAttribute('src', 'demos/3d/vase.json');
+      solved.after(e);
+      await new Promise<void>((r) => e.addEventListener('solved', () => r(), { once: true }));
+      const a = solved.path!;
+      const b = e.path!;
+      return {
+        kind: e.kind,
+        workers: e.workersStarted,
+        same: a.nFrames === b.nFrames && a.frames.every((v, i) => Math.abs(v - b.frames[i]!) <= 1e-12 * (1 + Math.abs(v))),
+        directors: b.directors?.length === a.directors?.length,
+      };
+    });
+    expect(replay).toEqual({ kind: 'shell', workers: 0, same: true, directors: true });
   });
 
   test('path file: played with no solve and no worker; a path of another problem is refused', async ({ page }) => {
