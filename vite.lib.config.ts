@@ -1,6 +1,7 @@
 // Library build of the embeddable widget (npm package `actual-morph`, packages/actual-morph/):
 //   vite build -c vite.lib.config.ts   →  packages/actual-morph/dist/
 //     actual-morph.js              ESM entry (the element + createMorph; three.js bundled in)
+//     actual-morph.shared-three.js the same with `three` imported (--mode shared-three)
 //     assets/worker-[hash].js      the solver's module worker
 //     assets/morph_core_bg-[hash].wasm  the core (the worker's, and the page's for detail outlines)
 // The declarations come from `tsc -p packages/actual-morph/tsconfig.build.json`.
@@ -72,30 +73,41 @@ export function rewrite(code: string, fileName: string): string {
     );
 }
 
-export default defineConfig({
-  root: '.',
-  // Relative asset URLs (`new URL(…, import.meta.url)`), not '/assets/…' from the site root.
-  base: './',
-  publicDir: false,
-  plugins: [wasmAsFile(), relativeAssetUrls()],
-  worker: { format: 'es', plugins: () => [wasmAsFile(), relativeAssetUrls()] },
-  build: {
-    target: 'es2022',
-    outDir: OUT,
-    emptyOutDir: true,
-    copyPublicDir: false,
-    sourcemap: false,
-    // Mangled and compressed; Vite keeps the whitespace of an ES library build (a full
-    // re-print turned string literals into template literals, which webpack's worker
-    // detection does not take).
-    minify: true,
-    lib: {
-      entry: 'web/widget/index.ts',
-      formats: ['es'],
-      fileName: () => 'actual-morph.js',
+/**
+ * `vite build -c vite.lib.config.ts` builds dist/actual-morph.js (three.js bundled);
+ * `--mode shared-three` adds dist/actual-morph.shared-three.js, the same widget importing
+ * `three` from the page's own copy (the package's optional peer dependency), next to it.
+ */
+export default defineConfig(({ mode }) => {
+  const shared = mode === 'shared-three';
+  return {
+    root: '.',
+    // Relative asset URLs (`new URL(…, import.meta.url)`), not '/assets/…' from the site root.
+    base: './',
+    publicDir: false,
+    plugins: [wasmAsFile(), relativeAssetUrls()],
+    worker: { format: 'es', plugins: () => [wasmAsFile(), relativeAssetUrls()] },
+    build: {
+      target: 'es2022',
+      outDir: OUT,
+      emptyOutDir: !shared,
+      copyPublicDir: false,
+      sourcemap: false,
+      // Mangled and compressed; Vite keeps the whitespace of an ES library build (a full
+      // re-print turned string literals into template literals, which webpack's worker
+      // detection does not take).
+      minify: true,
+      lib: {
+        entry: 'web/widget/index.ts',
+        formats: ['es'],
+        fileName: () => (shared ? 'actual-morph.shared-three.js' : 'actual-morph.js'),
+      },
+      // The page's own wasm instance (detail outlines) and the worker's are the same file:
+      // the same hashed name in assets/ makes it one file in the package.
+      rolldownOptions: {
+        output: { assetFileNames: 'assets/[name]-[hash][extname]' },
+        ...(shared ? { external: [/^three($|\/)/] } : {}),
+      },
     },
-    // The page's own wasm instance (detail outlines) and the worker's are the same file:
-    // the same hashed name in assets/ makes it one file in the package.
-    rolldownOptions: { output: { assetFileNames: 'assets/[name]-[hash][extname]' } },
-  },
+  };
 });

@@ -1,6 +1,6 @@
 // Measures the npm package `actual-morph`: the tarball (npm pack --dry-run), the entry with
-// three.js bundled (as shipped) and with three.js left external (as it would be as a peer
-// dependency), and three.js's own minified build, raw and gzip -9. Run after
+// three.js bundled and the shared-three entry (three.js left external, the page's), and
+// three.js's own minified build, raw and gzip -9. Run after
 // `npm run build:wasm`:  node scripts/measure-package.mjs
 import { execFileSync } from 'node:child_process';
 import { mkdtempSync, readFileSync, readdirSync, rmSync, writeFileSync } from 'node:fs';
@@ -48,7 +48,7 @@ async function wholeThree() {
 const three = await wholeThree();
 console.log('| file | raw | gzip -9 |\n|---|---|---|');
 row('dist/actual-morph.js, three.js bundled (shipped)', bundled.s);
-row('dist/actual-morph.js, three.js external (peer)', external.s);
+row('dist/actual-morph.shared-three.js, three.js external (the page\'s)', external.s);
 for (const [f, s] of bundled.assets) row(`dist/assets/${f.replace(/-[\w-]{8}\./, '-[hash].')}`, s);
 row('three.js 0.187, all of it, minified (what a three.js page loads)', three);
 console.log(`\nthree.js inside the bundle: ${kb(bundled.s.raw - external.s.raw)} raw, ${kb(bundled.s.gzip - external.s.gzip)} gzip`);

@@ -1,4 +1,4 @@
-// Server-side rendering check: the built package entry (packages/actual-morph/dist, from
+// Server-side rendering check: the built package entries (packages/actual-morph/dist, from
 // `npm run build:lib`) imports in plain Node, where there is no DOM, without throwing,
 // touching nothing of the page (no custom element defined, no globals added), and exports
 // its API. Run by scripts/test.sh; exits 1 with the reason on failure.
@@ -20,4 +20,8 @@ assert.equal(typeof globalThis.customElements, 'undefined');
 // Errors are usable on the server too.
 const e = new m.MorphError('x', 'bad-problem');
 assert.equal(e.code, 'bad-problem');
+// The shared-three entry (three.js from the page's own copy) too.
+const shared = await import(new URL('../packages/actual-morph/dist/actual-morph.shared-three.js', import.meta.url).href);
+assert.equal(typeof shared.createMorph, 'function', 'the shared-three entry exports createMorph');
+assert.equal(typeof globalThis.customElements, 'undefined');
 console.log(`ok: ${entry.pathname} imports in Node ${process.version} without a DOM (exports: ${Object.keys(m).join(', ')})`);

@@ -97,6 +97,7 @@ test.describe('the packed npm package in a separate project', () => {
     tmp = mkdtempSync(join(tmpdir(), 'actual-morph-consumer-'));
     // The library and its tarball, as `npm run pack:lib` makes them.
     run(NODE, [VITE, 'build', '-c', 'vite.lib.config.ts', '--logLevel', 'warn'], ROOT);
+    run(NODE, [VITE, 'build', '-c', 'vite.lib.config.ts', '--mode', 'shared-three', '--logLevel', 'warn'], ROOT);
     run(NODE, [TSC, '-p', 'packages/actual-morph/tsconfig.build.json'], ROOT);
     const packed = JSON.parse(run('npm', ['pack', './packages/actual-morph', '--pack-destination', tmp, '--json'], ROOT)) as {
       filename: string;
@@ -104,6 +105,7 @@ test.describe('the packed npm package in a separate project', () => {
     }[];
     const files = packed[0]!.files.map((f) => f.path);
     expect(files).toContain('dist/actual-morph.js');
+    expect(files).toContain('dist/actual-morph.shared-three.js');
     expect(files).toContain('dist/types/widget/index.d.ts');
     expect(files.some((f) => /^dist\/assets\/worker-[\w-]+\.js$/.test(f))).toBe(true);
     expect(files.some((f) => /^dist\/assets\/morph_core_bg-[\w-]+\.wasm$/.test(f))).toBe(true);
@@ -116,7 +118,8 @@ test.describe('the packed npm package in a separate project', () => {
     cpSync(join(ROOT, 'web/demos/bar-arch.json'), join(app, 'public/bar.json'));
     cpSync(join(ROOT, 'web/demos/bar-arch.json'), join(app, 'bar.json'));
     writeFileSync(join(app, 'package.json'), JSON.stringify({ name: 'consumer', private: true, type: 'module' }, null, 2));
-    run('npm', ['install', '--offline', '--no-audit', '--no-fund', tarball], app);
+    // three.js too, for the page that brings its own (the shared-three entry's peer).
+    run('npm', ['install', '--offline', '--no-audit', '--no-fund', tarball, join(ROOT, 'node_modules/three')], app);
     dir = app;
     server = await serve(dir);
     base = `http://127.0.0.1:${(server.address() as AddressInfo).port}`;
@@ -154,7 +157,7 @@ test.describe('the packed npm package in a separate project', () => {
   test('webpack 5 with no package-specific config: worker chunk and wasm emitted; solves and plays under a strict CSP', async ({
     page,
   }) => {
-    run(NODE, [WEBPACK, '--config', 'webpack.config.cjs'], dir);
+    run(NODE, [WEBPACK, '--config', 'webpack.config.cjs', '--json', 'stats.json'], dir);
     const out = readdirSync(join(dir, 'dist-webpack'));
     expect(out.filter((f) => f.endsWith('.wasm'))).toHaveLength(1); // the page's and the worker's: one file
     expect(out.filter((f) => f.endsWith('.js')).length).toBeGreaterThanOrEqual(2); // main + the worker chunk
@@ -163,6 +166,26 @@ test.describe('the packed npm package in a separate project', () => {
     await expectSolvedAndPlaying(page);
     await expect(page.locator('body')).toHaveAttribute('data-api', '65', { timeout: 20_000 });
     await page.screenshot({ path: `${ARTIFACTS}/widget-consumer-webpack.png` });
+
+    // A page with its own three.js and `actual-morph/shared-three`: one copy of three.js in
+    // its bundle (the widget imports the page's), and the widget draws with it.
+    const stats = JSON.parse(readFileSync(join(dir, 'stats.json'), 'utf8')) as {
+      modules: { name: string; chunks: (string | number)[]; modules?: { name: string }[] }[];
+      chunks: { id: string | number; names: string[] }[];
+    };
+    const sharedChunk = stats.chunks.find((c) => c.names.includes('shared'))!.id;
+    // Concatenated modules list their parts.
+    const inShared = stats.modules
+      .filter((m) => m.chunks.includes(sharedChunk))
+      .flatMap((m) => [m.name, ...(m.modules ?? []).map((x) => x.name)]);
+    expect(inShared.some((n) => n.endsWith('actual-morph/dist/actual-morph.shared-three.js'))).toBe(true);
+    expect(inShared.some((n) => n.endsWith('actual-morph/dist/actual-morph.js'))).toBe(false);
+    expect(inShared.filter((n) => /three\/build\/three\.core\.js/.test(n))).toHaveLength(1);
+    await page.goto(`${base}/static/webpack-shared.html`);
+    await expectSolvedAndPlaying(page);
+    await expect(page.locator('body')).toHaveAttribute('data-api', '65', { timeout: 20_000 });
+    await expect(page.locator('body')).toHaveAttribute('data-three', /^\d+$/);
+    await page.screenshot({ path: `${ARTIFACTS}/widget-consumer-webpack-shared-three.png` });
     expect(problems).toEqual([]);
   });
 
