@@ -48,7 +48,7 @@ async function wholeThree() {
 const three = await wholeThree();
 console.log('| file | raw | gzip -9 |\n|---|---|---|');
 row('dist/actual-morph.js, three.js bundled (shipped)', bundled.s);
-row('dist/actual-morph.shared-three.js, three.js external (the page\'s)', external.s);
+row("dist/actual-morph.shared-three.js, three.js external (the page's)", external.s);
 for (const [f, s] of bundled.assets) row(`dist/assets/${f.replace(/-[\w-]{8}\./, '-[hash].')}`, s);
 row('three.js 0.187, all of it, minified (what a three.js page loads)', three);
 console.log(`\nthree.js inside the bundle: ${kb(bundled.s.raw - external.s.raw)} raw, ${kb(bundled.s.gzip - external.s.gzip)} gzip`);
