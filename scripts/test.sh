@@ -104,6 +104,12 @@ if check wasm-build wasm-pack build crates/morph-core --release --target web --o
   check tsc tsc --noEmit -p .
   # The unit tests import web/pkg's module (not initialised): after the wasm build.
   tests unit unit_counts vitest run
+  if check lib-build npm run build:lib; then
+    # The package entry imports in plain Node (server-side rendering) without a DOM.
+    check ssr-import node scripts/ssr-import.mjs
+  else
+    skip ssr-import "library build failed"
+  fi
   if check vite-build vite build; then
     tests playwright playwright_counts playwright test
   else

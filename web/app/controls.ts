@@ -36,7 +36,7 @@ export interface AppActions {
   cancel(): void;
   /** Open a problem file's text (rejects with the core's message; the project stays then). */
   open(text: string): Promise<void>;
-  save(): void;
+  save(): Promise<void>;
 }
 
 export function bindAppControls(a: AppActions): void {
@@ -91,5 +91,5 @@ export function bindAppControls(a: AppActions): void {
       a.banner(`Cannot open “${f.name}”: ${e instanceof Error ? e.message : errorText(e)}. Your project is unchanged.`, 'error', 'file');
     }
   });
-  $('#save').addEventListener('click', () => a.save());
+  $('#save').addEventListener('click', () => void a.save());
 }

@@ -4,7 +4,8 @@
 import '../styles.css';
 import '../ui/ui.css';
 import { demo } from '../demos/index';
-import { DetailController, type DetailSnapshot } from '../detail/index';
+import { DetailController } from '../detail/index';
+import { type DetailSection, readDetailSection, withDetailSection } from '../detail/problem-section';
 import type { DetailDemoSpec } from '../demos/detail-demos';
 import { Editor, type ChangeMode } from '../editor/editor';
 import { editorMessage } from '../editor/messages';
@@ -35,7 +36,7 @@ import { DrawTimer, installDebug } from './debug';
 /** Steps per segment while dragging. */
 const LIVE_STEPS = 16;
 /** The user's outlines and images in IndexedDB (web/ui/idb.ts). */
-const DETAIL_KEY = 'detail/v1';
+const DETAIL_KEY = 'detail/v2';
 
 const client = new SolverClient({
   onRestart: (why) => {
@@ -496,9 +497,9 @@ function bindControls(): void {
     cancel: () => session.cancel(),
     open: async (text) => {
       const p = await readProblemFile(client, text);
+      const section = readDetailSection((JSON.parse(text) as { detail?: unknown }).detail, p.keys.length);
       bannerBox.clear('file');
-      void detail.loadDemo(null, p);
-      saveDetail();
+      void (section ? detail.loadSection(section, p) : detail.loadDemo(null, p)).then(saveDetail);
       editor.history.push(editor.project);
       editor.load(M.fromProblem(p));
       demoId = null;
@@ -508,10 +509,11 @@ function bindControls(): void {
       autosave();
       void solveFull();
     },
-    save: () => {
+    save: async () => {
       const p = M.toProblem(editor.project);
       if (M.isIncomplete(p)) return banner(`Not saved: ${p.message}`, 'info');
-      download(`${demoId ?? 'morph'}.problem.json`, JSON.stringify(problemToJson({ ...p, energy: options.energy ?? 'paper' }), null, 1));
+      const file = withDetailSection(problemToJson({ ...p, energy: options.energy ?? 'paper' }), await detail.section());
+      download(`${demoId ?? 'morph'}.problem.json`, JSON.stringify(file, null, 1));
     },
   });
   panel.onSwitchEnergy = () => setEnergy('symmetric');
@@ -533,8 +535,8 @@ function bindControls(): void {
  * preview and a solve), and the user's outlines and images (or the demo's).
  */
 async function resume(problem: Problem, spec: DetailDemoSpec | undefined): Promise<void> {
-  const [path, snap] = await Promise.all([loadPath(problem, options), idb.get<DetailSnapshot>(DETAIL_KEY)]);
-  if (snap) void detail.restore(snap, problem);
+  const [path, snap] = await Promise.all([loadPath(problem, options), idb.get<DetailSection>(DETAIL_KEY)]);
+  if (snap) void detail.loadSection(snap, problem);
   else if (spec) void detail.loadDemo(spec, problem);
   if (path) session.restore(path, planeInput(problem));
   else await solveFull(true);
@@ -543,7 +545,7 @@ async function resume(problem: Problem, spec: DetailDemoSpec | undefined): Promi
 
 /** Keep the user's outlines and images with the autosave (none for a demo's). */
 function saveDetail(): void {
-  void idb.put(DETAIL_KEY, detail.snapshot());
+  void detail.section().then((s) => idb.put(DETAIL_KEY, s));
 }
 detail.onUserChange = saveDetail;
 
