@@ -2,6 +2,8 @@ import { defineConfig } from '@playwright/test';
 
 // Uses Debian's Chromium (downloads of Playwright's own browsers do not work here).
 // The web server serves the production build: run `vite build` first (npm test does).
+// MORPH_PORT picks another preview port (several checkouts testing at once).
+const port = Number(process.env.MORPH_PORT ?? 4173);
 export default defineConfig({
   testDir: 'tests',
   testMatch: '**/*.spec.ts',
@@ -14,7 +16,7 @@ export default defineConfig({
   retries: 0,
   reporter: [['list'], ['./tests/reporter.ts']],
   use: {
-    baseURL: 'http://127.0.0.1:4173',
+    baseURL: `http://127.0.0.1:${port}`,
     viewport: { width: 1280, height: 800 },
     screenshot: 'only-on-failure',
     trace: 'off',
@@ -34,8 +36,8 @@ export default defineConfig({
   },
   projects: [{ name: 'chromium', use: { browserName: 'chromium' } }],
   webServer: {
-    command: 'npx vite preview',
-    url: 'http://127.0.0.1:4173',
+    command: `npx vite preview --port ${port}`,
+    url: `http://127.0.0.1:${port}`,
     reuseExistingServer: !process.env.CI,
     timeout: 30_000,
   },
