@@ -56,7 +56,9 @@ use crate::problem::{check_steps, Problem};
 use crate::solve::lbfgs::FirstOrderSettings;
 use crate::solve::newton::NewtonSettings;
 use crate::solve::objective::Objective;
-use crate::solve::{budget, gradient, lbfgs, newton, Init, IterInfo, LevelReport, Method, SolveReport, StopReason};
+use crate::solve::{
+    budget, gradient, lbfgs, newton, prolong, Init, IterInfo, LevelReport, Method, SolveReport, StopReason,
+};
 
 /// Frames in a path through `n_keys` keys with `steps` per segment.
 pub fn frame_count(n_keys: usize, steps: usize) -> usize {
@@ -655,16 +657,27 @@ fn run_levels(
         })
         .sum();
     newton_settings.atol = newton_settings.atol.max(1e-22 * problem.material.young * area0);
+    // The optimum one level below `path`'s, for the extrapolated start (the keys below 2 steps).
+    let mut coarser = (levels[0] % 2 == 0).then(|| linear_path(&problem.keys, levels[0] / 2, mesh.node_dofs()));
     for (li, &s) in levels.iter().enumerate() {
         let tl = now_ms();
         if path.n_frames != frame_count(n_keys, s) {
-            let cubic = (li > 0 && s == 2 * levels[li - 1]).then(|| insert_midpoints(&path, n_keys));
-            // The cubic midpoint can fold a nearly collapsed element; the straight one
-            // cannot fold what its two neighbours do not.
-            path = match cubic {
-                Some(c) if step_energies(mesh, f, &c.coords, c.n_frames).is_some() => c,
-                _ => resample(&path, n_keys, s),
+            // Doubling: the extrapolated start where it is a valid path and not far above
+            // the cubic midpoints' energy (it is often a little above, yet much nearer the
+            // optimum), else the cubic midpoints; either can fold a nearly collapsed
+            // element, and the straight midpoint cannot fold what its neighbours do not.
+            let doubled = li > 0 && s == 2 * levels[li - 1];
+            let energy = |p: &Path| path_energy(mesh, f, &p.coords, p.n_frames);
+            let cubic = doubled.then(|| insert_midpoints(&path, n_keys)).and_then(|p| energy(&p).map(|e| (e, p)));
+            let richardson = coarser.as_ref().filter(|_| doubled).and_then(|c| prolong::extrapolate(&path, c, n_keys));
+            let richardson = richardson.and_then(|p| energy(&p).map(|e| (e, p)));
+            let next = match (richardson, cubic) {
+                (Some(r), Some(c)) if r.0 <= prolong::ENERGY_GUARD * c.0 => r.1,
+                (Some(r), None) => r.1,
+                (_, Some(c)) => c.1,
+                (None, None) => resample(&path, n_keys, s),
             };
+            coarser = Some(std::mem::replace(&mut path, next));
         }
         if step_energies(mesh, f, &path.coords, path.n_frames).is_none() {
             return Err(MorphError::NoValidStart(format!(

@@ -52,19 +52,26 @@ fn newton_lbfgs_and_gradient_agree() {
 #[test]
 fn three_keys_split_into_two_segments() {
     let p = load_case("gymnast-abc");
-    let whole = solve_with(&p, Method::Newton, Init::Linear, 8);
+    // The default stop test bounds the energy gap (1e-13·U), which leaves frames along
+    // soft directions about 1e-7 apart between two converged solves: solve to round-off
+    // so that the frames themselves can be compared.
+    let mut opts = SolveOptions { steps: Some(8), ..Default::default() };
+    opts.newton.rtol = 1e-20;
+    let whole = solve(&p, &opts, &mut |_| true).unwrap();
+    assert!(whole.report.converged);
     let mut seg_energy = 0.0;
     for k in 0..2 {
         let mut q = p.clone();
         q.keys = vec![p.keys[k].clone(), p.keys[k + 1].clone()];
-        let s = solve_with(&q, Method::Newton, Init::Linear, 8);
+        let s = solve(&q, &opts, &mut |_| true).unwrap();
+        assert!(s.report.converged);
         seg_energy += s.energy;
         // Same frames too (up to the gauge, which both fix the same way).
         for f in 0..=8 {
             let a = whole.path.frame(8 * k + f);
             let b = s.path.frame(f);
             let d = a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max);
-            assert!(d < 1e-7, "segment {k} frame {f}: {d}");
+            assert!(d < 1e-10, "segment {k} frame {f}: {d}");
         }
     }
     assert!(rel(whole.energy, seg_energy) < 1e-10, "{} vs {}", whole.energy, seg_energy);

@@ -124,6 +124,7 @@ pub mod lbfgs;
 pub mod newton;
 pub mod objective;
 pub mod ordering;
+pub mod prolong;
 
 /// What an optimiser reports after each iteration (for progress and cancellation).
 #[derive(Clone, Copy, Debug)]
