@@ -3,7 +3,8 @@
 //! extrapolation I(P_N) + ½(I(P_N) − I²(P_N/2)) the ladder uses, and the second-order one
 //! 1.75·I(P_N) − 0.875·I²(P_N/2) + 0.125·I³(P_N/4).
 //! `cargo run --release --example prolong -- PROBLEM.json`
-use morph_core::path::{insert_midpoints, linear_path, solve, Path, SolveOptions};
+use morph_core::path::{insert_midpoints, linear_path, Path};
+use morph_core::solve::{solve, SolveOptions};
 use morph_core::Problem;
 
 fn main() {
