@@ -25,9 +25,23 @@ fn main() {
         sol.report.levels.iter().map(|l| format!("{}/{}/{}", l.steps, l.iterations, l.factorizations)).collect();
     println!("ladder (steps/iterations/factorisations): {}", base.join(" "));
     let up = |p: &Path, times: usize| (0..times).fold(p.clone(), |q, _| insert_midpoints(&q, nk));
-    let combos: [(&str, &[f64]); 3] =
-        [("cubic", &[1.0]), ("first-order", &[1.5, -0.5]), ("second-order", &[1.75, -0.875, 0.125])];
-    for (name, w) in combos {
+    let mut combos: Vec<(String, Vec<f64>)> = vec![
+        ("cubic".into(), vec![1.0]),
+        ("first-order".into(), vec![1.5, -0.5]),
+        ("second-order".into(), vec![1.75, -0.875, 0.125]),
+    ];
+    // Further first-order weights w (I(P_N) + w·(I(P_N) − I²(P_N/2))) from the command line.
+    for w in args[2..].iter().map(|a| a.parse::<f64>().expect("a weight")) {
+        combos.push((format!("w = {w}"), vec![1.0 + w, -w]));
+    }
+    // RMS change between successive levels' optima (on the finer level's frames).
+    let rms = |a: &Path, b: &Path| {
+        (a.coords.iter().zip(&b.coords).map(|(x, y)| (x - y) * (x - y)).sum::<f64>() / a.coords.len() as f64).sqrt()
+    };
+    let changes: Vec<String> =
+        (2..levels.len()).map(|k| format!("{:.3e}", rms(&levels[k], &up(&levels[k - 1], 1)))).collect();
+    println!("RMS change P_2N − I(P_N) at 4, 8, …: {}", changes.join(" "));
+    for (name, w) in &combos {
         let mut out = Vec::new();
         for k in 2..levels.len() {
             if k < w.len() {

@@ -390,8 +390,9 @@ fn run_levels(
         })
         .sum();
     newton_settings.atol = newton_settings.atol.max(1e-22 * problem.material.young * area0);
-    // The optimum one level below `path`'s, for the extrapolated start (the keys below 2 steps).
-    let mut coarser = (levels[0] % 2 == 0).then(|| linear_path(&problem.keys, levels[0] / 2, mesh.node_dofs()));
+    // The optimum one level below, for the extrapolated start (the keys below 2 steps).
+    let below = (levels[0] % 2 == 0).then(|| linear_path(&problem.keys, levels[0] / 2, mesh.node_dofs()));
+    let mut prolongation = prolong::Prolongation::new(below);
     for (li, &s) in levels.iter().enumerate() {
         let tl = now_ms();
         if path.n_frames != frame_count(n_keys, s) {
@@ -402,7 +403,7 @@ fn run_levels(
             let doubled = li > 0 && s == 2 * levels[li - 1];
             let energy = |p: &Path| path_energy(mesh, f, &p.coords, p.n_frames);
             let cubic = doubled.then(|| insert_midpoints(&path, n_keys)).and_then(|p| energy(&p).map(|e| (e, p)));
-            let richardson = coarser.as_ref().filter(|_| doubled).and_then(|c| prolong::extrapolate(&path, c, n_keys));
+            let richardson = doubled.then(|| prolongation.extrapolate(&path, n_keys)).flatten();
             let richardson = richardson.and_then(|p| energy(&p).map(|e| (e, p)));
             let next = match (richardson, cubic) {
                 (Some(r), Some(c)) if r.0 <= prolong::ENERGY_GUARD * c.0 => r.1,
@@ -410,7 +411,7 @@ fn run_levels(
                 (_, Some(c)) => c.1,
                 (None, None) => resample(&path, n_keys, s),
             };
-            coarser = Some(std::mem::replace(&mut path, next));
+            path = next;
         }
         if step_energies(mesh, f, &path.coords, path.n_frames).is_none() {
             return Err(MorphError::NoValidStart(format!(
