@@ -391,7 +391,7 @@ fn run_levels(
         .sum();
     newton_settings.atol = newton_settings.atol.max(1e-22 * problem.material.young * area0);
     // The optimum one level below, for the extrapolated start (the keys below 2 steps).
-    let below = (levels[0] % 2 == 0).then(|| linear_path(&problem.keys, levels[0] / 2, mesh.node_dofs()));
+    let below = levels[0].is_multiple_of(2).then(|| linear_path(&problem.keys, levels[0] / 2, mesh.node_dofs()));
     let mut prolongation = prolong::Prolongation::new(below);
     for (li, &s) in levels.iter().enumerate() {
         let tl = now_ms();

@@ -6,7 +6,7 @@
 //! step starts from, a one-sided rule like the forward Euler method. So, with I the
 //! doubling of [`insert_midpoints`] (cubic midpoints in time) and P_N the optimum at N
 //! steps, P_2N ≈ I(P_N) + ½·(I(P_N) − I²(P_N/2)): half the change the last doubling made
-//! is still to come. At 8–64 steps this start needs 3–4 Newton iterations on the
+//! is still to come. At 8–64 steps this start needs 3–5 Newton iterations on the
 //! reference cases where the cubic midpoints need 4–8, and 13 instead of 24 at 64 steps
 //! on `swirl64`; on the 3D vase, whose cubic start is already close, one more at 8 and at
 //! 64 steps (docs/benchmarks.md). A change measured from the last two doublings does not
