@@ -129,6 +129,7 @@ pub mod lbfgs;
 pub mod newton;
 pub mod objective;
 pub mod ordering;
+pub mod prolong;
 pub mod scale;
 
 /// What an optimiser reports after each iteration (for progress and cancellation).
