@@ -3,6 +3,7 @@
 // picker that builds a coarse mesh on two surfaces. The core does the math (solve,
 // elevation maps, frame rebuild); this page draws.
 import '../styles.css';
+import '../ui/ui.css';
 import './view3d.css';
 import * as THREE from 'three';
 import { Playback, type LoopMode } from '../playback/clock';
@@ -12,6 +13,7 @@ import { MorphSession, type Preview as LevelPreview } from '../session/session';
 import { SolverClient } from '../solver/client';
 import type { PathResult, SolveInput } from '../solver/protocol';
 import { demoButtons } from '../ui/demo-buttons';
+import { bindDrawer } from '../ui/drawer';
 import { download } from '../ui/files';
 import { drawStepPlot, fmt } from '../ui/plots';
 import { boxOf } from './meshes';
@@ -693,6 +695,7 @@ scrub.addEventListener('input', () => {
 $<HTMLSelectElement>('#speed').addEventListener('change', (ev) => (pb.speed = Number((ev.target as HTMLSelectElement).value)));
 $<HTMLSelectElement>('#loop').addEventListener('change', (ev) => (pb.mode = (ev.target as HTMLSelectElement).value as LoopMode));
 bindKeys(pb, () => mode !== 'pick');
+bindDrawer();
 window.addEventListener('resize', () => solved && drawStepPlot(plot, plotSeries(), pb.frame - 1));
 
 // ---- start ----
