@@ -76,7 +76,15 @@ test('axe: the embed docs page and the 3D page', async ({ page }) => {
   await page.goto('/view3d.html');
   await page.waitForTimeout(1500);
   report.view3d = await axe(page);
-  expect(report).toEqual({ embed: [], view3d: [] });
+  await page.setViewportSize({ width: 390, height: 844 });
+  report['view3d phone'] = await axe(page);
+  await page.click('#panel-toggle');
+  await page.waitForTimeout(300);
+  report['view3d phone drawer'] = await axe(page);
+  await page.keyboard.press('Escape');
+  await page.click('[data-mode=pick]');
+  report['view3d phone pick'] = await axe(page);
+  expect(report).toEqual(Object.fromEntries(Object.keys(report).map((k) => [k, []])));
 });
 
 /** The focused element: its name, whether it is on screen, and whether a focus ring is drawn. */

@@ -1,5 +1,6 @@
-// The side panel as a drawer on phones, and in the editor below 1100 px (the panes get the
-// width): sets body[data-panel=drawer] (ui.css draws it), opens and closes it.
+// The side panel as a drawer on phones (the 2D app and the 3D page), and in the 2D editor
+// below 1100 px (the panes get the width): sets body[data-panel=drawer] (ui.css draws it),
+// opens and closes it.
 import { $ } from './panel';
 
 const PHONE = matchMedia('(max-width: 760px)');

@@ -565,7 +565,8 @@ function buildDetail(problem: Problem3, l: Loaded): NonNullable<Loaded['detail']
 function setMode(m: Mode): void {
   mode = m;
   document.body.dataset.mode = m;
-  for (const b of document.querySelectorAll<HTMLButtonElement>('[data-mode]')) b.setAttribute('aria-pressed', String(b.dataset.mode === m));
+  for (const b of document.querySelectorAll<HTMLButtonElement>('button[data-mode]'))
+    b.setAttribute('aria-pressed', String(b.dataset.mode === m));
   $('#views').hidden = m === 'pick';
   $('#view-linear').hidden = m !== 'compare';
   $('#pick').hidden = m !== 'pick';
@@ -622,7 +623,7 @@ function markDemo(id: string | null): void {
 
 demoButtons($('#demos'), DEMOS, (d) => void loadDemo(d));
 
-for (const b of document.querySelectorAll<HTMLButtonElement>('[data-mode]'))
+for (const b of document.querySelectorAll<HTMLButtonElement>('button[data-mode]'))
   b.addEventListener('click', () => setMode(b.dataset.mode as Mode));
 showDetail.addEventListener('change', () => drawFrame(pb.frame));
 showMesh.addEventListener('change', () => drawFrame(pb.frame));
