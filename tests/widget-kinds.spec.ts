@@ -1,6 +1,6 @@
 // The widget's kinds of morph on its docs page (web/embed.html): a 2D detail morph from the
 // problem file's `detail` section (outline + image morph), a 3D shell problem (physics and
-// linear blend), a precomputed path file played with no worker, and the automatic solve
+// linear blend, ladder-level previews while it solves), a precomputed path file played with no worker, and the automatic solve
 // that waits until a widget is first on screen. Screenshots at 1280 and 390 px.
 import { readFileSync } from 'node:fs';
 import { expect, test, type Page } from '@playwright/test';
@@ -95,8 +95,21 @@ test.describe('widget kinds on the docs page', () => {
   test('3D shell: solved in the worker, physics beside the linear blend, both drawn', async ({ page }) => {
     test.setTimeout(90_000);
     await page.goto('/embed.html#shell');
+    // The physics pane's label while solving: the ladder levels' previews (the session's `level` events).
+    await page.evaluate(() => {
+      const e = document.getElementById('demo-shell') as ActualMorphElement;
+      const seen: string[] = [];
+      (window as unknown as { levelLabels: string[] }).levelLabels = seen;
+      new MutationObserver(() => {
+        const t = e.shadowRoot!.querySelector('.am-view[data-kind="physics"] .am-label')?.textContent ?? '';
+        if (/ladder level/.test(t) && !seen.includes(t)) seen.push(t);
+      }).observe(e.shadowRoot!, { subtree: true, childList: true, characterData: true });
+    });
     await el(page, 'demo-shell').scrollIntoViewIfNeeded();
     await waitSolved(page, 'demo-shell', 80_000);
+    const levels = await page.evaluate(() => (window as unknown as { levelLabels: string[] }).levelLabels);
+    expect(levels.length).toBeGreaterThan(0);
+    for (const t of levels) expect(t).toMatch(/ladder level [1-3]\/3: U = [0-9.e+-]+ · solving…$/);
     const r = await page.evaluate(() => {
       const e = document.getElementById('demo-shell') as ActualMorphElement;
       const p = e.paths;

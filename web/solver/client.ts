@@ -8,7 +8,6 @@
 //   pending is restarted; the requests in flight reject with `worker-crashed`/`worker-hung`.
 // - Replies to ids that are no longer pending are dropped.
 import { SolverError, coreError } from '../session/errors';
-import type { Problem, SolveOptions } from './problem';
 import type { LevelInfo, PathResult, ProgressInfo, Request, Response, SolveInput, SolveRequest } from './protocol';
 
 export { SolverError, isSolverError } from '../session/errors';
@@ -118,19 +117,6 @@ export class SolverClient {
     const r = await this.request({ type: 'export', id: this.nextId++, of: result.ref.id });
     if (r.type !== 'path') throw new Error(`unexpected reply ${r.type}`);
     return r.json;
-  }
-
-  /** 2D `run` with the older signature (the widget's, until it adopts MorphSession). */
-  solve(problem: Problem, options: SolveOptions, onProgress?: (p: ProgressInfo) => void, start?: Float64Array): Promise<PathResult> {
-    const opts: RunOptions = {};
-    if (onProgress) opts.onProgress = onProgress;
-    if (start) opts.start = start;
-    return this.run({ kind: 'plane', problem, options }, opts);
-  }
-
-  /** 2D `baselineOf` with the older signature (the widget's). */
-  baseline(problem: Problem, options: SolveOptions, which: 'linear' | 'arap'): Promise<PathResult> {
-    return this.baselineOf({ kind: 'plane', problem, options }, which);
   }
 
   /**

@@ -2,8 +2,9 @@
 // the file's detail section: outline, fill and image morph), 3D shell problems and
 // precomputed path files. It owns one Playback clock, one view per shown path (2D: the app's
 // MorphView, drawn through the bilinear shape functions; 3D: the 3D page's orbit viewport)
-// and, through WidgetSolver (solve.ts, the one place that requests solves), a solver worker
-// started on the first solve only: a widget that plays a path file starts none, and the
+// and a thin view over the shared MorphSession (web/session/session.ts: latest wins, the
+// paths per kind kept, progress, 3D level previews, export). The session's worker starts on
+// the first request only (LazySolver): a widget that plays a path file starts none, and the
 // automatic solve waits until the element is first on screen (IntersectionObserver). It draws
 // into a shadow root of the element (styles adopted, no inline styles), sizes to the element's
 // box and pauses while off screen. Events (`solved`, `progress`, `frame`, `error`) are
@@ -13,17 +14,18 @@ import { Playback, type LoopMode } from '../playback/clock';
 import type { ColourMode } from '../scene/colors';
 import { bounds, type Box } from '../scene/shape';
 import { MorphView } from '../scene/view';
-import { isSolverError } from '../solver/client';
+import { coreError, isSolverError } from '../session/errors';
+import { LazySolver } from '../session/lazy';
+import { MorphSession, type Preview } from '../session/session';
+import { SolverClient } from '../solver/client';
 import type { Init, Method, Problem, SolveOptions, StepEnergy } from '../solver/problem';
-import type { PathResult, ProgressInfo } from '../solver/protocol';
+import type { PathResult, ProgressInfo, SolveInput } from '../solver/protocol';
 import { keyFlat } from '../view3d/problem3';
 import { WidgetDetail } from './detail';
 import { PathFileError, readPathFile, type PathTarget } from './path-file';
 import { ShellView } from './pane3d';
-import { type PathKind, type SolveJob, WidgetSolver } from './solve';
 import {
   MorphError,
-  errorInfo,
   fetchProblem,
   fetchText,
   toLoaded,
@@ -36,8 +38,10 @@ import { adoptStyles } from './styles';
 
 export type { PathResult, ProgressInfo } from '../solver/protocol';
 export type { Init, Method, Problem } from '../solver/problem';
-export type { PathKind } from './solve';
 export type { ShellProblem } from './source';
+
+/** The kind of a computed path: the least-energy path or a baseline. */
+export type PathKind = 'physics' | 'linear' | 'arap';
 
 /** A path file (`actual-morph/path`): its URL, its JSON text or the parsed object. */
 export type PathFileInput = string | URL | object;
@@ -178,6 +182,10 @@ function kindsOf(view: ViewMode): PathKind[] {
   return view === 'compare' ? ['physics', 'linear', 'arap'] : [view];
 }
 
+function superseded(): MorphError {
+  return new MorphError('a newer load or solve replaced this one', 'superseded');
+}
+
 function loopMode(loop: boolean | LoopMode): LoopMode {
   return loop === true ? 'loop' : loop === false ? 'once' : loop;
 }
@@ -201,11 +209,11 @@ function fmt(x: number): string {
 /** A path that just shows the key shapes (drawn until the first solve is done). */
 function keysPath(l: Loaded): PathResult {
   const keys = l.problem.keys as number[][][];
-  const dim = l.dim;
-  const nNodes = keys[0]!.length;
-  const nFrames = keys.length;
-  const nQuads = l.problem.quads.length;
-  const frames = new Float64Array(keys.flat(2));
+  return drawnPath(new Float64Array(keys.flat(2)), keys[0]!.length, keys.length, l.problem.quads.length, l.dim);
+}
+
+/** A path to draw while the least-energy one is solved (the keys, or a 3D ladder level's path). */
+function drawnPath(frames: Float64Array, nNodes: number, nFrames: number, nQuads: number, dim: 2 | 3, energy = 0): PathResult {
   return {
     kind: 'linear',
     nNodes,
@@ -217,7 +225,7 @@ function keysPath(l: Loaded): PathResult {
     areaChange: new Float64Array(nFrames * nQuads),
     inverted: new Uint8Array(nFrames * nQuads),
     energyDensity: new Float64Array(Math.max(0, nFrames - 1) * nQuads),
-    energy: 0,
+    energy,
     worstAreaChange: 0,
     report: { method: 'none', init: 'none', levels: [], converged: false, total_ms: 0, notes: [] },
     pathJson: '',
@@ -260,24 +268,32 @@ class MorphImpl implements Morph {
     legend: HTMLElement;
   };
   private opts: EngineOptions;
-  private readonly solver = new WidgetSolver();
+  /** The solver worker, started by the session's first request. */
+  private readonly solver = new LazySolver(() => new SolverClient());
+  /** Latest wins, the paths per kind and input (kept), progress, level previews, export. */
+  private readonly session = new MorphSession(this.solver);
   private readonly pb = new Playback();
   private panes: Pane[] = [];
   private current: Loaded | null = null;
+  /** What the session solves for the current problem and solve options (a new object when they change). */
+  private input: SolveInput | null = null;
   private quads = new Uint32Array(0);
   private source = new Float64Array(0);
-  /** Paths for the current problem and solve options (`sig`). */
-  private cache: { sig: string; paths: Partial<Record<PathKind, PathResult>> } = { sig: '', paths: {} };
+  /** The paths of `input` the session has given so far (what the panes draw). */
+  private got: Partial<Record<PathKind, PathResult>> = {};
+  /** The key shapes, drawn until the first path is there. */
   private preview: PathResult | null = null;
+  /** 3D: the latest ladder level's path of the solve in flight (drawn in the physics pane). */
+  private level: { path: PathResult; of: Preview } | null = null;
   /** The paths on screen (kept while a re-solve with other options runs). */
   private shown: Partial<Record<PathKind, PathResult>> = {};
   private readonly detail = new WidgetDetail();
-  private generation = 0;
-  private problemId = 0;
-  private inFlight = 0;
   private fetchAbort: AbortController | null = null;
   private pendingFetch: Promise<unknown> | null = null;
-  private running: { key: string; promise: Promise<PathResult> } | null = null;
+  /** The solve of a view in flight (shared by a second solve() of the same input and view). */
+  private running: { input: SolveInput; view: ViewMode; promise: Promise<PathResult> } | null = null;
+  /** The least-energy solve in flight (shared by the views that need it). */
+  private physicsRun: { input: SolveInput; promise: Promise<PathResult> } | null = null;
   private lastError: MorphErrorInfo | null = null;
   private lastFrame = -1;
   private visible = typeof IntersectionObserver === 'undefined';
@@ -356,6 +372,7 @@ class MorphImpl implements Morph {
       this.io.observe(element);
     } else this.io = null;
 
+    this.listen();
     if (problem !== undefined) void this.load(problem, pathFile).catch(() => {});
     else if (src !== undefined) void this.loadUrl(src, pathFile).catch(() => {});
   }
@@ -364,10 +381,10 @@ class MorphImpl implements Morph {
 
   get path(): PathResult | null {
     const k = this.mainKind();
-    return this.cache.paths[k] ?? this.shown[k] ?? null;
+    return this.got[k] ?? this.shown[k] ?? null;
   }
   get paths(): Partial<Record<PathKind, PathResult>> {
-    return { ...this.shown, ...this.cache.paths };
+    return { ...this.shown, ...this.got };
   }
   get problem(): Problem | ShellProblem | null {
     return this.current?.problem ?? null;
@@ -377,7 +394,7 @@ class MorphImpl implements Morph {
     return !c ? null : c.dim === 3 ? 'shell' : c.detail ? 'detail' : 'coarse';
   }
   get workersStarted(): number {
-    return this.solver.workersStarted;
+    return this.solver.current?.starts ?? 0;
   }
   get frame(): number {
     return this.pb.frame;
@@ -392,7 +409,7 @@ class MorphImpl implements Morph {
     return this.pb.playing || this.resumeOnVisible;
   }
   get solving(): boolean {
-    return this.inFlight > 0;
+    return this.running !== null;
   }
   get error(): MorphErrorInfo | null {
     return this.lastError;
@@ -427,7 +444,6 @@ class MorphImpl implements Morph {
     this.fetchAbort?.abort();
     const abort = new AbortController();
     this.fetchAbort = abort;
-    ++this.generation;
     this.setStatus(`Loading ${String(url)}…`);
     const l = await this.settle(fetchProblem(url, abort.signal), abort);
     if (l) await this.accept(l, pathFile, abort);
@@ -468,7 +484,7 @@ class MorphImpl implements Morph {
     this.fetchAbort = null;
     this.pendingFetch = null;
     this.setProblem(l, given);
-    if (this.current?.dim === 2 && this.current.detail) void this.buildDetail(this.current, this.problemId);
+    if (this.current?.dim === 2 && this.current.detail) void this.buildDetail(this.current);
     if (given) await this.solveQuietly();
     else if (this.opts.autoSolve) await this.autoSolve();
   }
@@ -512,18 +528,23 @@ class MorphImpl implements Morph {
     this.detail.clear();
     this.element.removeAttribute('data-detail');
     this.current = l;
-    this.problemId++;
-    this.generation++;
+    // The solve in flight (if any) was for the old problem.
+    this.session.reset();
+    this.input = this.inputOf(l);
+    this.got = {};
+    if (given) {
+      this.session.restore(given, this.input);
+      this.got.physics = given;
+    }
     this.autoSolvePending = false;
     this.lastError = null;
     this.dom.error.hidden = true;
     this.dom.empty.hidden = true;
     this.quads = new Uint32Array(l.problem.quads.flat());
     this.source = l.dim === 2 ? new Float64Array(l.problem.keys[0]!.flat()) : new Float64Array(0);
-    this.cache = { sig: '', paths: {} };
-    if (given) this.cache = { sig: this.signature(), paths: { physics: given } };
     this.shown = {};
     this.preview = keysPath(l);
+    this.level = null;
     this.pb.pause();
     this.resumeOnVisible = false;
     this.pb.seek(0);
@@ -531,14 +552,14 @@ class MorphImpl implements Morph {
     this.show();
   }
 
-  private async buildDetail(l: Loaded & { dim: 2 }, id: number): Promise<void> {
+  private async buildDetail(l: Loaded & { dim: 2 }): Promise<void> {
     try {
       await this.detail.build(l.problem, l.detail!, l.base, this.views2(), this.opts.wireframe);
-      if (id !== this.problemId || this.isDisposed) return;
+      if (l !== this.current || this.isDisposed) return;
       this.refit();
       if (!this.detail.imageReady) this.element.setAttribute('data-detail', 'outline');
     } catch (e) {
-      if (id === this.problemId && !this.isDisposed) this.fail(e, 'Could not build the detailed shape');
+      if (l === this.current && !this.isDisposed) this.fail(e, 'Could not build the detailed shape');
     }
   }
 
@@ -546,21 +567,45 @@ class MorphImpl implements Morph {
     return this.panes.flatMap((p) => (p.view2 ? [p.view2] : []));
   }
 
-  private signature(): string {
-    return JSON.stringify([this.problemId, this.opts.method, this.opts.init, this.opts.steps, this.opts.energy]);
+  /** The session's input for `l` under the current solve options (3D: the file's text, as the core reads it). */
+  private inputOf(l: Loaded): SolveInput {
+    const options: SolveOptions = { method: this.opts.method, init: this.opts.init };
+    if (this.opts.steps !== null && this.opts.steps !== undefined) options.steps = this.opts.steps;
+    if (this.opts.energy === 'paper' || this.opts.energy === 'symmetric') options.energy = this.opts.energy;
+    return l.dim === 2
+      ? { kind: 'plane', problem: l.problem, options }
+      : { kind: 'text', text: l.text, optionsJson: JSON.stringify(options) };
   }
 
-  private solveOptions(): SolveOptions {
-    const o: SolveOptions = { method: this.opts.method, init: this.opts.init };
-    if (this.opts.steps !== null && this.opts.steps !== undefined) o.steps = this.opts.steps;
-    if (this.opts.energy === 'paper' || this.opts.energy === 'symmetric') o.energy = this.opts.energy;
-    return o;
+  /** The session's events: progress into the status line and `progress` events; 3D ladder levels into the physics pane. */
+  private listen(): void {
+    this.session.on('progress', (p) => {
+      this.setStatus(`Solving… level ${p.level + 1} of ${p.nLevels} · ${p.frames} frames`, p.level + 1, p.nLevels);
+      const { level, nLevels, steps, frames, iteration, energy } = p;
+      this.emit('progress', { level, nLevels, steps, frames, iteration, energy });
+    });
+    this.session.on('level', (l) => {
+      const c = this.current;
+      if (c?.dim !== 3 || l.input !== this.input || this.got.physics) return;
+      const nNodes = c.problem.keys[0]!.length;
+      if (l.nFrames < 1 || l.frames.length !== l.nFrames * nNodes * 3) return; // not a path of this mesh
+      this.level = { path: drawnPath(l.frames, nNodes, l.nFrames, c.problem.quads.length, 3, l.energy), of: l };
+      this.show();
+      // Play the previews from the first level on when the widget plays as soon as solved.
+      if (l.level === 1 && this.opts.autoplay && this.visible) this.pb.play();
+    });
+    // A failed solve drops its previews (runSolve shows the error).
+    this.session.on('error', () => {
+      if (!this.level) return;
+      this.level = null;
+      this.show();
+    });
   }
 
   exportPath(): Promise<string> {
     const p = this.path;
     if (!p) return Promise.reject(new MorphError('nothing is solved yet', 'no-path'));
-    return p.pathJson ? Promise.resolve(p.pathJson) : this.solver.exportPath(p);
+    return this.session.exportPath(p);
   }
 
   solve(): Promise<PathResult> {
@@ -577,54 +622,45 @@ class MorphImpl implements Morph {
         },
       );
     this.autoSolvePending = false;
+    const input = this.input;
+    if (!input) return Promise.reject(new MorphError('no problem loaded', 'no-problem'));
     // The same solve already running (e.g. the automatic one after a load): share it.
-    const key = `${this.signature()}|${this.opts.view}`;
-    if (this.running?.key === key) return this.running.promise;
-    const promise = this.runSolve();
-    this.running = { key, promise };
-    const clear = () => {
+    const view = this.opts.view;
+    if (this.running?.input === input && this.running.view === view) return this.running.promise;
+    const done = () => {
       if (this.running?.promise === promise) this.running = null;
     };
-    promise.then(clear, clear);
+    const promise = this.runSolve(input, done);
+    this.running = { input, view, promise };
+    promise.then(done, done);
     return promise;
   }
 
-  private runSolve(): Promise<PathResult> {
-    const l = this.current;
-    if (!l) return Promise.reject(new MorphError('no problem loaded', 'no-problem'));
-    const sig = this.signature();
-    if (this.cache.sig !== sig) this.cache = { sig, paths: {} };
-    const gen = ++this.generation;
+  /** Ask the session for the paths of the current view; `done` runs before the result is shown or the error reported. */
+  private runSolve(input: SolveInput, done: () => void): Promise<PathResult> {
     const kinds = this.kinds();
-    const missing = kinds.filter((k) => !this.cache.paths[k]);
-    const opts = this.solveOptions();
+    const view = this.opts.view;
     const t0 = performance.now();
-    this.inFlight++;
-    if (missing.includes('physics')) this.setStatus('Solving…');
-    else if (missing.length) this.setStatus('Computing baselines…');
-    const job: SolveJob = l.dim === 2 ? { dim: 2, problem: l.problem, options: opts } : { dim: 3, text: l.text, options: opts };
-    const computing = missing.length
-      ? this.solver.compute(job, missing, (p) => {
-          if (gen !== this.generation) return;
-          this.setStatus(`Solving… level ${p.level + 1} of ${p.nLevels} · ${p.frames} frames`, p.level + 1, p.nLevels);
-          const { level, nLevels, steps, frames, iteration, energy } = p;
-          this.emit('progress', { level, nLevels, steps, frames, iteration, energy });
-        })
-      : Promise.resolve([]);
-    return computing.then(
-      (done) => {
-        this.inFlight--;
+    if (kinds.some((k) => !this.got[k]))
+      this.setStatus(kinds.includes('physics') && !this.got.physics ? 'Solving…' : 'Computing baselines…');
+    // The baselines' requests go first (the solve's waits on the session's kept-path check): the worker answers them quickly.
+    const paths = Promise.all(kinds.map((k) => (k === 'physics' ? this.physics(input) : this.baseline(k, input))));
+    return paths.then(
+      (rs) => {
+        done();
         if (this.isDisposed) throw new MorphError('the widget was disposed', 'disposed');
-        if (this.cache.sig === sig) for (const [k, r] of done) this.cache.paths[k] = r;
-        if (gen !== this.generation) {
-          const main = this.cache.sig === sig ? this.cache.paths[kinds.includes('physics') ? 'physics' : kinds[0]!] : undefined;
-          if (main) return main;
-          throw new MorphError('a newer load or solve replaced this one', 'superseded');
-        }
+        const main = rs[kinds.includes('physics') ? kinds.indexOf('physics') : 0]!;
+        if (input !== this.input) throw superseded();
+        kinds.forEach((k, i) => {
+          this.got[k] = rs[i]!;
+        });
+        // A newer solve of another view shows the paths.
+        if (view !== this.opts.view) return main;
         this.setStatus(null);
         this.lastError = null;
         this.dom.error.hidden = true;
         this.preview = null;
+        this.level = null;
         this.show();
         const path = this.path!;
         this.emit('solved', { path, paths: this.paths, ms: performance.now() - t0 });
@@ -632,23 +668,52 @@ class MorphImpl implements Morph {
         return path;
       },
       (e: unknown) => {
-        this.inFlight--;
+        done();
         if (this.isDisposed || isSolverError(e, 'disposed')) throw new MorphError('the widget was disposed', 'disposed');
+        const err = coreError(e);
         // Only a replaced request is silent: the widget never cancels, so any other error
         // (`cancelled` included) is a real failure and is shown.
-        if (isSolverError(e, 'superseded') || gen !== this.generation) {
-          throw new MorphError('a newer load or solve replaced this one', 'superseded');
-        }
+        if (err.code === 'superseded' || input !== this.input) throw superseded();
         this.setStatus(null);
-        this.fail(e);
-        throw new MorphError(errorInfo(e).message, errorInfo(e).code, errorInfo(e));
+        this.fail(err);
+        throw new MorphError(err.message, err.code, err);
       },
     );
   }
 
+  /** The least-energy path of `input`: kept by the session (solved before, or a path file), else solved now. */
+  private physics(input: SolveInput): Promise<PathResult> {
+    if (this.physicsRun?.input === input) return this.physicsRun.promise;
+    const promise = (async () => {
+      const kept = await this.session.path('physics', input);
+      if (kept) return kept;
+      const before = this.session.error;
+      const r = await this.session.solve({ input, levels: input.kind === 'text' });
+      if (r) return r;
+      // Null: this solve failed (the session's error is new) or a newer one replaced it.
+      const err = this.session.error;
+      throw err && err !== before && this.session.input === input ? err : superseded();
+    })();
+    this.physicsRun = { input, promise };
+    const clear = () => {
+      if (this.physicsRun?.promise === promise) this.physicsRun = null;
+    };
+    promise.then(clear, clear);
+    return promise;
+  }
+
+  /** A baseline of `input`, computed once by the session and kept. */
+  private async baseline(kind: 'linear' | 'arap', input: SolveInput): Promise<PathResult> {
+    const r = await this.session.path(kind, input);
+    if (!r) throw superseded();
+    return r;
+  }
+
   private fail(e: unknown, what?: string): void {
     if (this.isDisposed) return;
-    const info = errorInfo(e);
+    const err = coreError(e);
+    const info: MorphErrorInfo = { message: err.message, code: err.code };
+    for (const k of ['quad', 'node', 'key'] as const) if (err[k] !== undefined) info[k] = err[k];
     this.lastError = info;
     const box = this.dom.error;
     const title = el('strong', '');
@@ -754,25 +819,25 @@ class MorphImpl implements Morph {
     }
     if (o.colour !== before.colour || o.wireframe !== before.wireframe) this.applyStyle();
     if (o.controls !== before.controls) this.updateControls();
-    const needSolve =
-      o.method !== before.method ||
-      o.init !== before.init ||
-      o.steps !== before.steps ||
-      o.energy !== before.energy ||
-      o.view !== before.view;
-    if (needSolve && this.current && o.autoSolve) {
-      const missing = this.cache.sig !== this.signature() || this.kinds().some((k) => !this.cache.paths[k]);
-      if (missing) void this.autoSolve().catch(() => {});
+    const newInput = o.method !== before.method || o.init !== before.init || o.steps !== before.steps || o.energy !== before.energy;
+    if (newInput && this.current) {
+      // Other paths: the session has them if they were solved before, else solves them.
+      this.input = this.inputOf(this.current);
+      this.got = {};
     }
+    if ((newInput || o.view !== before.view) && this.current && o.autoSolve && this.kinds().some((k) => !this.got[k]))
+      void this.autoSolve().catch(() => {});
     if (o.autoplay && !before.autoplay && this.path) this.play();
   }
 
   // ------------------------------------------------------------------ drawing
 
-  /** The paths of the current view (3D has no ARAP: compare is physics and linear blend). */
+  /** The paths of the current view (3D has no ARAP: compare is physics and linear blend, `arap` shows physics). */
   private kinds(): PathKind[] {
     const k = kindsOf(this.opts.view);
-    return this.current?.dim === 3 ? k.filter((x) => x !== 'arap') : k;
+    if (this.current?.dim !== 3) return k;
+    const three = k.filter((x) => x !== 'arap');
+    return three.length ? three : ['physics'];
   }
 
   private mainKind(): PathKind {
@@ -784,6 +849,7 @@ class MorphImpl implements Morph {
     this.panes = [];
     const kinds = this.kinds();
     const three = this.current?.dim === 3;
+    this.dom.views.classList.toggle('am-labelled', kinds.length > 1);
     for (const kind of kinds) {
       const host = el('div', 'am-view', `view view-${kind}`);
       host.dataset.kind = kind;
@@ -819,7 +885,7 @@ class MorphImpl implements Morph {
 
   /** Fit every view to the shown paths (and the detailed outlines). */
   private refit(): void {
-    const shown = this.panes.map((p) => this.cache.paths[p.kind] ?? this.preview).filter((r): r is PathResult => !!r);
+    const shown = this.panes.map((p) => this.drawn(p.kind)).filter((r): r is PathResult => !!r);
     if (!shown.length || this.current?.dim !== 2) return;
     let box: Box | undefined;
     for (const r of shown) box = bounds(r.frames, box);
@@ -828,13 +894,18 @@ class MorphImpl implements Morph {
     for (const p of this.panes) p.view2?.fit(box!);
   }
 
+  /** What a pane of `kind` draws: its path, else (physics) the latest 3D ladder level, else the keys. */
+  private drawn(kind: PathKind): PathResult | null {
+    return this.got[kind] ?? (kind === 'physics' ? this.level?.path : null) ?? this.preview;
+  }
+
   /** Put the current paths (or the key preview) into the panes. */
   private show(): void {
     const l = this.current;
     if (!l) return;
     const shown: [Pane, PathResult][] = [];
     for (const p of this.panes) {
-      const r = this.cache.paths[p.kind] ?? this.preview;
+      const r = this.drawn(p.kind);
       if (r) shown.push([p, r]);
       else if (p.label && !p.label.hasChildNodes()) p.label.textContent = `${KIND_TITLE[p.kind]}: computing…`;
     }
@@ -842,7 +913,8 @@ class MorphImpl implements Morph {
     const nFrames = shown[0]![1].nFrames;
     const keys3 = l.dim === 3 ? l.problem.keys.map((_, k) => keyFlat(l.problem, k)) : [];
     for (const [p, r] of shown) {
-      if (r !== this.preview) this.shown[p.kind] = r;
+      const level = r === this.level?.path ? this.level.of : null;
+      if (r !== this.preview && !level) this.shown[p.kind] = r;
       p.view2?.setData({ quads: this.quads, source: this.source, result: r }, false);
       p.view3?.setData(this.quads, r, keys3, true);
       if (p.label) {
@@ -850,7 +922,11 @@ class MorphImpl implements Morph {
         t.textContent = KIND_TITLE[p.kind];
         const s = el('span', '');
         s.textContent =
-          r === this.preview ? 'computing…' : `U = ${fmt(r.energy)} · worst area change ${(100 * r.worstAreaChange).toFixed(1)} %`;
+          r === this.preview
+            ? 'computing…'
+            : level
+              ? `ladder level ${level.level}/${level.nLevels || '?'}: U = ${fmt(r.energy)} · solving…`
+              : `U = ${fmt(r.energy)} · worst area change ${(100 * r.worstAreaChange).toFixed(1)} %`;
         p.label.replaceChildren(t, s);
       }
     }
@@ -905,13 +981,12 @@ class MorphImpl implements Morph {
   dispose(): void {
     if (this.isDisposed) return;
     this.isDisposed = true;
-    this.generation++;
     this.fetchAbort?.abort();
     this.pb.pause();
     this.pb.onFrame = () => {};
     this.pb.onState = () => {};
     this.io?.disconnect();
-    this.solver.dispose();
+    this.session.dispose();
     this.detail.dispose();
     for (const p of this.panes) disposePane(p);
     this.panes = [];
@@ -919,9 +994,10 @@ class MorphImpl implements Morph {
     this.unadopt();
     this.element.removeAttribute('data-playing');
     this.element.removeAttribute('data-detail');
-    this.cache = { sig: '', paths: {} };
+    this.got = {};
     this.shown = {};
     this.preview = null;
+    this.level = null;
     // Listeners added with on() go at the end of this task, after a last event they may want.
     const offs = this.listeners;
     this.listeners = [];

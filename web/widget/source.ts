@@ -65,17 +65,6 @@ export class MorphError extends Error implements MorphErrorInfo {
   }
 }
 
-/** Any thrown value → MorphErrorInfo (keeps the solver's code and location). */
-export function errorInfo(e: unknown): MorphErrorInfo {
-  const o = (typeof e === 'object' && e !== null ? e : {}) as Record<string, unknown>;
-  const info: MorphErrorInfo = {
-    message: e instanceof Error ? e.message : String(e),
-    code: typeof o.code === 'string' ? o.code : e instanceof ProblemFormatError ? 'bad-problem' : 'internal',
-  };
-  for (const k of ['quad', 'node', 'key'] as const) if (typeof o[k] === 'number') info[k] = o[k] as number;
-  return info;
-}
-
 /** Normalise any accepted input (throws MorphError `bad-problem`); `base` resolves the detail's image URLs. */
 export function toLoaded(input: ProblemInput, base = ''): Loaded {
   try {

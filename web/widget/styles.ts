@@ -63,6 +63,8 @@ export const WIDGET_CSS = `
   pointer-events: none; font-size: 12px; color: #394150; text-shadow: 0 0 3px #fbfaf7;
 }
 .am-status[hidden] { display: none; }
+/* Side-by-side panes carry labels at the top: the status goes to the bottom. */
+.am-labelled > .am-status { top: auto; bottom: 6px; right: auto; }
 .am-status progress { width: 90px; height: 6px; flex: 0 0 auto; accent-color: #2470c7; }
 .am-error {
   position: absolute; inset: 0; display: flex; flex-direction: column; justify-content: center; gap: 4px;
