@@ -238,6 +238,9 @@ test.describe('widget on the docs page', () => {
     await inline.scrollIntoViewIfNeeded();
     await waitSolved(page, 'demo-inline');
     expect(await page.evaluate(() => (document.getElementById('demo-inline') as ActualMorphElement).nFrames)).toBe(33);
+    await page.evaluate(() => {
+      (window as unknown as { firstPath: unknown }).firstPath = (document.getElementById('demo-inline') as ActualMorphElement).path;
+    });
     const events = page.evaluate(
       () =>
         new Promise<string[]>((resolve) => {
@@ -270,6 +273,32 @@ test.describe('widget on the docs page', () => {
     expect(seen.filter((e) => e === 'progress').length).toBeGreaterThan(0);
     expect(await page.evaluate(() => (document.getElementById('demo-inline') as ActualMorphElement).path!.report.method)).toBe('lbfgs');
     await expect(inline.locator('.am-legend')).toBeVisible();
+    // Back to the first options: the session kept that path, so it is shown again with no solve.
+    // (Through a solve of other options, L-BFGS at 32 steps, left running: it shows no progress.)
+    const back = await page.evaluate(
+      () =>
+        new Promise<{ same: boolean; nFrames: number; method: string }>((resolve) => {
+          const el = document.getElementById('demo-inline') as ActualMorphElement;
+          const w = window as unknown as { firstPath: unknown; progressAfter: number };
+          w.progressAfter = -1;
+          el.addEventListener('progress', () => {
+            if (w.progressAfter++ >= 0) return;
+            el.addEventListener(
+              'solved',
+              () => resolve({ same: el.path === w.firstPath, nFrames: el.nFrames, method: el.path!.report.method }),
+              {
+                once: true,
+              },
+            );
+            el.method = 'newton';
+          });
+          el.steps = null;
+        }),
+    );
+    expect(back).toEqual({ same: true, nFrames: 33, method: 'newton' });
+    await page.waitForTimeout(1500);
+    expect(await page.evaluate(() => (window as unknown as { progressAfter: number }).progressAfter)).toBe(0);
+    await expect(inline.locator('.am-status')).toBeHidden();
 
     // A mesh the core rejects: its message in the box, an `error` event with the core's code.
     const rejected = await page.evaluate(

@@ -580,6 +580,8 @@ class MorphImpl implements Morph {
   /** The session's events: progress into the status line and `progress` events; 3D ladder levels into the physics pane. */
   private listen(): void {
     this.session.on('progress', (p) => {
+      // A solve of options no longer chosen may run on (its path is kept for later): it shows nothing.
+      if (this.session.input !== this.input) return;
       this.setStatus(`Solving… level ${p.level + 1} of ${p.nLevels} · ${p.frames} frames`, p.level + 1, p.nLevels);
       const { level, nLevels, steps, frames, iteration, energy } = p;
       this.emit('progress', { level, nLevels, steps, frames, iteration, energy });
@@ -687,6 +689,7 @@ class MorphImpl implements Morph {
     const promise = (async () => {
       const kept = await this.session.path('physics', input);
       if (kept) return kept;
+      if (input !== this.input) throw superseded(); // the options changed meanwhile: no solve
       const before = this.session.error;
       const r = await this.session.solve({ input, levels: input.kind === 'text' });
       if (r) return r;
