@@ -88,12 +88,16 @@ fi
 
 check fmt cargo fmt --all --check
 check clippy cargo clippy --all-targets -- -D warnings
+check clippy-wasm cargo clippy -p morph-wasm --target wasm32-unknown-unknown --all-targets -- -D warnings
+check module-graph python3 scripts/check_module_graph.py
+check core-no-js bash scripts/check_core_deps.sh
 check doc env RUSTDOCFLAGS=-Dwarnings cargo doc -p morph-core --no-deps
+check doc-wasm env RUSTDOCFLAGS=-Dwarnings cargo doc -p morph-wasm --target wasm32-unknown-unknown --no-deps
 tests cargo-test cargo_counts cargo test --profile fasttest
-tests wasm-test cargo_counts wasm-pack test --node --release crates/morph-core
-tests wasm-chrome cargo_counts env WASM_BINDGEN_USE_BROWSER=1 wasm-pack test --headless --chrome --release crates/morph-core --test wasm
+tests wasm-test cargo_counts wasm-pack test --node --release crates/morph-wasm
+tests wasm-chrome cargo_counts env WASM_BINDGEN_USE_BROWSER=1 wasm-pack test --headless --chrome --release crates/morph-wasm --test wasm
 
-if check wasm-build wasm-pack build crates/morph-core --release --target web --out-dir ../../web/pkg; then
+if check wasm-build wasm-pack build crates/morph-wasm --release --target web --out-dir ../../web/pkg --out-name morph_core; then
   check tsc tsc --noEmit -p .
   if check vite-build vite build; then
     tests playwright playwright_counts playwright test

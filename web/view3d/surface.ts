@@ -1,4 +1,4 @@
-// The core's fine-surface API (src/wasm_surface.rs) on the page's own wasm instance:
+// The core's fine-surface API (crates/morph-wasm/src/surface.rs) on the page's own wasm instance:
 // building the elevation maps over the shell patches and rebuilding the detailed surface
 // of a frame. Surface files are parsed in the solver worker (`SolverClient.parseSurface`),
 // so that a hostile file cannot freeze the page. The math is the core's; this file only

@@ -21,8 +21,10 @@
 //! 3D (§4.3–4.4): [`shell`] is the paper's 8-node surface element (Eq. 10–11), selected
 //! by [`element::ElementKind`] on the mesh, with which every module above works
 //! unchanged; [`surface`] reads fine triangle surfaces (OBJ, PLY, glTF) and keeps their
-//! elevation maps over the shell patches. [`wasm`] and [`wasm_surface`] are the
-//! wasm-bindgen layer.
+//! elevation maps over the shell patches.
+//!
+//! The crate has no JavaScript dependencies: the wasm-bindgen layer is the separate
+//! `morph-wasm` crate, which also gives [`clock`] `performance.now()` on wasm32.
 //!
 //! Coordinates are stored flat: node `a` of a plane configuration is `x[2a], x[2a+1]`, of
 //! a shell configuration `x[6a..6a+3]` (position) and `x[6a+3..6a+6]` (director); a path
@@ -44,8 +46,6 @@ pub mod quad;
 pub mod shell;
 pub mod solve;
 pub mod surface;
-pub mod wasm;
-pub mod wasm_surface;
 
 pub use error::MorphError;
 pub use material::Material;

@@ -1,13 +1,14 @@
-//! The wasm-bindgen API of [`crate::surface`]: fine surfaces read from OBJ, PLY or glTF
+//! 3D surfaces ([`morph_core::surface`]): fine surfaces read from OBJ, PLY or glTF
 //! bytes, and 3D elevation maps over a shell mesh's patches, rebuilt per frame. Typed
 //! arrays in and out; errors are JS `Error`s with `code` (and `key`, `quad`, `node`,
-//! `line`, `byte` where known), as in [`crate::wasm`].
+//! `line`, `byte` where known), as in [`crate::error`].
 
-use crate::error::MorphError;
-use crate::shell::default_directors;
-use crate::surface::{self, SurfaceFormat, SurfaceModel, SurfaceOptions, TriSurface};
-use crate::wasm::{args, check_corners, js_error};
+use crate::args::{self, check_corners};
+use crate::error::js_error;
 use js_sys::{Float64Array, Uint32Array, Uint8Array};
+use morph_core::shell::default_directors;
+use morph_core::surface::{self, SurfaceFormat, SurfaceModel, SurfaceOptions, TriSurface};
+use morph_core::MorphError;
 use wasm_bindgen::prelude::*;
 
 fn surface_error(e: &MorphError) -> JsValue {
@@ -111,7 +112,7 @@ pub fn build_surface_detail(
     resolution: f64,
 ) -> Result<SurfaceDetail, JsValue> {
     let run = || -> Result<SurfaceDetail, MorphError> {
-        use crate::problem::{MAX_KEYS, MAX_NODES, MAX_QUADS};
+        use morph_core::problem::{MAX_KEYS, MAX_NODES, MAX_QUADS};
         let quads = args::quads(&args::u32s(quads, "quads", 4 * MAX_QUADS)?, "quads")?;
         let n_keys = args::whole(n_keys, "nKeys", 0, MAX_KEYS)?;
         let resolution = args::whole(resolution, "resolution", 0, surface::MAX_SURFACE_RESOLUTION)?;

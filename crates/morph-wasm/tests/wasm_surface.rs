@@ -2,7 +2,7 @@
 #![cfg(target_arch = "wasm32")]
 
 use js_sys::{Float64Array, Reflect, Uint32Array, Uint8Array};
-use morph_core::wasm_surface::{build_surface_detail, parse_surface};
+use morph_wasm::{build_surface_detail, parse_surface};
 use wasm_bindgen::JsValue;
 use wasm_bindgen_test::*;
 

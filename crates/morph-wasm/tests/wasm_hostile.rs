@@ -4,17 +4,17 @@
 #![cfg(target_arch = "wasm32")]
 
 use js_sys::{Float64Array, Object, Reflect, Uint32Array, Uint8Array};
-use morph_core::wasm::{
+use morph_wasm::{
     baseline, baseline_problem_text, build_detail, default_directors, solve, solve_from, solve_problem_text,
     svg_outline, validate,
 };
-use morph_core::wasm_surface::{build_surface_detail, parse_surface};
+use morph_wasm::{build_surface_detail, parse_surface};
 use wasm_bindgen::JsValue;
 use wasm_bindgen_test::*;
 
 const BAR: &str = include_str!("../../../cases/bar-arch.json");
-const CORPUS_PLY: &[u8] = include_bytes!("corpus/ply-empty-elements-hang.ply");
-const CORPUS_GLTF: &[u8] = include_bytes!("corpus/gltf-bomb-8prims.gltf");
+const CORPUS_PLY: &[u8] = include_bytes!("../../morph-core/tests/corpus/ply-empty-elements-hang.ply");
+const CORPUS_GLTF: &[u8] = include_bytes!("../../morph-core/tests/corpus/gltf-bomb-8prims.gltf");
 
 fn js(s: &str) -> JsValue {
     JsValue::from_str(s)

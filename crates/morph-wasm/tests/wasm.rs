@@ -3,7 +3,7 @@
 #![cfg(target_arch = "wasm32")]
 
 use js_sys::{Float64Array, Reflect, Uint32Array};
-use morph_core::wasm::{baseline, solve, solve_from, validate};
+use morph_wasm::{baseline, solve, solve_from, validate};
 use wasm_bindgen::JsValue;
 use wasm_bindgen_test::*;
 
@@ -83,12 +83,11 @@ fn bad_input_throws_a_named_error() {
 
 #[wasm_bindgen_test]
 fn the_step_energy_option_and_the_swirl_metrics() {
-    use morph_core::wasm::solve_problem_text;
+    use morph_wasm::solve_problem_text;
     let swirl = include_str!("../../../cases/scale/swirl16.json");
     let paper = solve_problem_text(&js(swirl), &js(r#"{"steps":16}"#), None, None).unwrap();
     let sym = solve_problem_text(&js(swirl), &js(r#"{"steps":16,"energy":"symmetric"}"#), None, None).unwrap();
-    let report =
-        |r: &morph_core::wasm::MorphResult| -> serde_json::Value { serde_json::from_str(&r.report()).unwrap() };
+    let report = |r: &morph_wasm::MorphResult| -> serde_json::Value { serde_json::from_str(&r.report()).unwrap() };
     assert_eq!(report(&paper)["energy"], "paper");
     assert_eq!(report(&sym)["energy"], "symmetric");
     assert!(paper.smoothness().to_vec()[0] > 8.0 && sym.smoothness().to_vec()[0] < 1.2);
@@ -102,7 +101,7 @@ fn the_step_energy_option_and_the_swirl_metrics() {
 
 #[wasm_bindgen_test]
 fn a_rigid_translation_converges_with_every_frame() {
-    use morph_core::wasm::solve_problem_text;
+    use morph_wasm::solve_problem_text;
     let text = r#"{"format": "actual-morph/problem", "version": 1, "quads": [[0, 1, 3, 2]],
         "keys": [[[0, 0], [1, 0], [0, 1], [1, 1]], [[3, 1], [4, 1], [3, 2], [4, 2]]], "steps": 8}"#;
     for energy in ["paper", "symmetric"] {
@@ -132,7 +131,7 @@ fn warm_start_from_a_previous_result() {
 /// located and placed points, and the named errors.
 #[wasm_bindgen_test]
 fn detail_outlines_from_svg_rebuild_and_correspond() {
-    use morph_core::wasm::{build_detail, svg_outline};
+    use morph_wasm::{build_detail, svg_outline};
     let (q, k, _) = arrays(BAR);
     let key0: Vec<f64> = k.to_vec()[..48].to_vec();
     // Key 0 is the rectangle [0, 7] × [−0.5, 0.5]; its outline, 0.1 outside, as SVG.
@@ -214,7 +213,7 @@ fn arc_problem() -> String {
 
 #[wasm_bindgen_test]
 fn solves_a_3d_shell_problem_file() {
-    use morph_core::wasm::{baseline_problem_text, default_directors, solve_problem_text};
+    use morph_wasm::{baseline_problem_text, default_directors, solve_problem_text};
     let text = arc_problem();
     let level_done = js_sys::Function::new_with_args(
         "steps, n, f, d, e",
@@ -250,4 +249,22 @@ fn solves_a_3d_shell_problem_file() {
     // A 2D-only option is a named error.
     let err = solve_problem_text(&js(&text), &js(r#"{"init":"arap"}"#), None, None).err().unwrap();
     assert_eq!(Reflect::get(&err, &JsValue::from_str("code")).unwrap().as_string().unwrap(), "bad-option");
+}
+
+/// The report's times come from `performance.now()` (fractions of a millisecond), not
+/// `Date.now()` (whole milliseconds) nor the core's stopped wasm32 default (0).
+#[wasm_bindgen_test]
+fn the_report_times_with_performance_now() {
+    let (q, k, n) = arrays(BAR);
+    let res = solve(&q, &k, n, &js(r#"{"steps":64}"#), None).unwrap();
+    let report: serde_json::Value = serde_json::from_str(&res.report()).unwrap();
+    let total = report["total_ms"].as_f64().unwrap();
+    let levels: Vec<f64> =
+        report["levels"].as_array().unwrap().iter().map(|l| l["time_ms"].as_f64().unwrap()).collect();
+    assert_eq!(levels.len(), 6);
+    assert!(total > 0.0 && levels.iter().sum::<f64>() <= total, "{total} ms, levels {levels:?}");
+    assert!(
+        levels.iter().chain([&total]).any(|t| t.fract() != 0.0),
+        "every time is a whole number of milliseconds: {total} ms, levels {levels:?}"
+    );
 }
