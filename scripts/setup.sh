@@ -75,7 +75,21 @@ else
   cargo install wasm-bindgen-cli --version "$WB_VERSION"
 fi
 
-# 5. Node dependencies.
+# 5. sympy for the kernel check (scripts/check_kernel.sh): src/element/kernel.rs is the
+#    output of tools/gen_kernel.py under sympy 1.14.0. Best effort: if it cannot be
+#    installed, that check fails with a message saying so (the rest still runs).
+SYMPY_VERSION=1.14.0
+if ! command -v python3 >/dev/null; then
+  say "python3: missing (the kernel check will fail; it needs python3 with sympy $SYMPY_VERSION)"
+elif python3 -c "import sympy, sys; sys.exit(sympy.__version__ != '$SYMPY_VERSION')" 2>/dev/null; then
+  say "sympy: present ($SYMPY_VERSION)"
+else
+  say "python3 -m pip install sympy==$SYMPY_VERSION"
+  python3 -m pip install --quiet "sympy==$SYMPY_VERSION" ||
+    say "WARNING: could not install sympy $SYMPY_VERSION; the kernel check will fail"
+fi
+
+# 6. Node dependencies.
 if [ -d node_modules ]; then
   say "node_modules: present"
 elif [ -f package-lock.json ]; then

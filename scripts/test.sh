@@ -91,6 +91,8 @@ check clippy cargo clippy --all-targets -- -D warnings
 check clippy-wasm cargo clippy -p morph-wasm --target wasm32-unknown-unknown --all-targets -- -D warnings
 check module-graph python3 scripts/check_module_graph.py
 check core-no-js bash scripts/check_core_deps.sh
+check kernel-generated bash scripts/check_kernel.sh
+check case-copies bash scripts/check_case_copies.sh
 check doc env RUSTDOCFLAGS=-Dwarnings cargo doc -p morph-core --no-deps
 check doc-wasm env RUSTDOCFLAGS=-Dwarnings cargo doc -p morph-wasm --target wasm32-unknown-unknown --no-deps
 tests cargo-test cargo_counts cargo test --profile fasttest
