@@ -31,6 +31,7 @@ use faer::linalg::solvers::Solve;
 use faer::sparse::linalg::solvers::Llt;
 use faer::sparse::{SparseColMat, Triplet};
 use faer::{Mat, Side};
+use nalgebra::{Matrix2, Rotation2, Vector2};
 
 use crate::mesh::Mesh;
 use crate::path::Path;
@@ -102,8 +103,8 @@ struct Tri {
     g: [[f64; 2]; 3],
     /// Rotation angle of the polar decomposition, on the consistent branch.
     theta: f64,
-    /// The symmetric factor S = [[s00, s01], [s01, s11]].
-    s: [f64; 3],
+    /// The symmetric factor S.
+    s: Matrix2<f64>,
 }
 
 /// How a component's nodes are obtained in a segment.
@@ -177,15 +178,16 @@ impl Topology {
                 let mut rhs = Mat::<f64>::zeros(unknown.len(), 2);
                 for &ti in ctris {
                     let tr = &tris[ti];
-                    let a = interpolated_map(tr.theta, tr.s, t);
+                    let a = interpolated_map(tr.theta, &tr.s, t);
                     for i in 0..3 {
                         let li = loc[tr.v[i]];
                         if li == usize::MAX {
                             continue;
                         }
                         let gi = tr.g[i];
+                        let agi = a * Vector2::from(gi);
                         for r in 0..2 {
-                            rhs[(li, r)] += tr.w * (gi[0] * a[r][0] + gi[1] * a[r][1]);
+                            rhs[(li, r)] += tr.w * agi[r];
                         }
                         for j in 0..3 {
                             let vj = tr.v[j];
@@ -225,15 +227,11 @@ impl Topology {
                 continue;
             };
             // A = Σᵢ qᵢ ⊗ gᵢ: the affine map's linear part onto the target triangle.
-            let mut a = [[0.0; 2]; 2];
+            let mut a = Matrix2::zeros();
             for i in 0..3 {
-                for r in 0..2 {
-                    for c in 0..2 {
-                        a[r][c] += dst[2 * v[i] + r] * g[i][c];
-                    }
-                }
+                a += Vector2::new(dst[2 * v[i]], dst[2 * v[i] + 1]) * Vector2::from(g[i]).transpose();
             }
-            let (theta, s) = polar(a);
+            let (theta, s) = polar(&a);
             tris.push(Tri { v, w, g, theta, s });
         }
         consistent_angles(self.n, &mut tris);
@@ -391,23 +389,14 @@ fn consistent_angles(n: usize, tris: &mut [Tri]) {
 }
 
 /// A(t) = R(tθ) ((1−t) I + t S).
-fn interpolated_map(theta: f64, s: [f64; 3], t: f64) -> [[f64; 2]; 2] {
-    let (sn, cs) = (t * theta).sin_cos();
-    let p00 = (1.0 - t) + t * s[0];
-    let p01 = t * s[1];
-    let p11 = (1.0 - t) + t * s[2];
-    [[cs * p00 - sn * p01, cs * p01 - sn * p11], [sn * p00 + cs * p01, sn * p01 + cs * p11]]
+fn interpolated_map(theta: f64, s: &Matrix2<f64>, t: f64) -> Matrix2<f64> {
+    Rotation2::new(t * theta) * (Matrix2::identity() * (1.0 - t) + s * t)
 }
 
 /// Closed-form 2×2 polar decomposition A = R(θ) S, S symmetric with non-negative trace:
-/// returns θ ∈ [−π, π] and S as (s00, s01, s11).
-fn polar(a: [[f64; 2]; 2]) -> (f64, [f64; 3]) {
-    let theta = (a[1][0] - a[0][1]).atan2(a[0][0] + a[1][1]);
-    let (sn, cs) = theta.sin_cos();
-    // S = R(−θ) A.
-    let s00 = cs * a[0][0] + sn * a[1][0];
-    let s01 = cs * a[0][1] + sn * a[1][1];
-    let s10 = -sn * a[0][0] + cs * a[1][0];
-    let s11 = -sn * a[0][1] + cs * a[1][1];
-    (theta, [s00, 0.5 * (s01 + s10), s11])
+/// θ ∈ [−π, π] and S = R(−θ) A (symmetrised against round-off).
+fn polar(a: &Matrix2<f64>) -> (f64, Matrix2<f64>) {
+    let theta = (a[(1, 0)] - a[(0, 1)]).atan2(a[(0, 0)] + a[(1, 1)]);
+    let s = Rotation2::new(theta).inverse() * a;
+    (theta, (s + s.transpose()) * 0.5)
 }

@@ -1,5 +1,10 @@
 //! Forward-mode dual numbers with `N` tangents, for the exact Hessian of the shell's
 //! Gauss-point density: differentiating its analytic gradient once more.
+//!
+//! Kept rather than a crate: num-dual 0.16 (maintained, MIT/Apache-2.0, nalgebra 0.35)
+//! fits (`DualSVec64<18>`), but its derivative vectors are `Option`s combined in
+//! separate passes, and the same density took 1.5× as long with it (measured on this
+//! machine, December 2026), against a 5 % budget for the element kernels.
 
 use std::ops::{Add, Div, Mul, Neg, Sub};
 

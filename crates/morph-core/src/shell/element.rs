@@ -69,6 +69,11 @@ pub fn gradient_in_reference(v: &[f64], g: &[[f64; 3]; 8]) -> [f64; 9] {
 }
 
 /// Determinant of a row-major 3×3 matrix.
+///
+/// [`det3`], `adj3` and `matmul` stay hand-written over `[T; 9]`: the density written over
+/// nalgebra's `Matrix3<T>` (products fused, no transposes copied) ran 7.7 % more
+/// instructions for the Hessian and 25 % more for the gradient (callgrind,
+/// `benches/kernels.rs`), against a 5 % budget.
 #[inline]
 pub fn det3<T: Scalar>(m: &[T; 9]) -> T {
     m[0] * (m[4] * m[8] - m[5] * m[7]) - m[1] * (m[3] * m[8] - m[5] * m[6]) + m[2] * (m[3] * m[7] - m[4] * m[6])

@@ -1,6 +1,10 @@
 //! A bounding-volume hierarchy over a triangle soup: line crossings (the elevation rays)
 //! and closest points (coverage checks, Hausdorff distances).
 
+use nalgebra::Vector3;
+
+type V3 = Vector3<f64>;
+
 /// Relative tolerance on the barycentric coordinates of a crossing, so a line through a
 /// shared edge or vertex of two fine triangles is not lost between them (it may then be
 /// reported by both; callers take the nearest crossing, so the duplicate is harmless).
@@ -23,7 +27,7 @@ struct Node {
 pub struct Bvh {
     nodes: Vec<Node>,
     order: Vec<u32>,
-    tris: Vec<[[f64; 3]; 3]>,
+    tris: Vec<[V3; 3]>,
 }
 
 /// One crossing of a line with a triangle: the line parameter `s` and the triangle.
@@ -33,29 +37,15 @@ pub struct Crossing {
     pub triangle: u32,
 }
 
-fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
-}
-fn add_scaled(a: [f64; 3], b: [f64; 3], s: f64) -> [f64; 3] {
-    [a[0] + s * b[0], a[1] + s * b[1], a[2] + s * b[2]]
-}
-
 impl Bvh {
     /// Build over the triangles of `positions` (x, y, z per vertex); indices must be in range.
     pub fn new(positions: &[f64], triangles: &[[u32; 3]]) -> Bvh {
         let v = |i: u32| {
             let i = i as usize;
-            [positions[3 * i], positions[3 * i + 1], positions[3 * i + 2]]
+            V3::new(positions[3 * i], positions[3 * i + 1], positions[3 * i + 2])
         };
-        let tris: Vec<[[f64; 3]; 3]> = triangles.iter().map(|t| [v(t[0]), v(t[1]), v(t[2])]).collect();
-        let cent: Vec<[f64; 3]> =
-            tris.iter().map(|t| std::array::from_fn(|k| (t[0][k] + t[1][k] + t[2][k]) / 3.0)).collect();
+        let tris: Vec<[V3; 3]> = triangles.iter().map(|t| [v(t[0]), v(t[1]), v(t[2])]).collect();
+        let cent: Vec<V3> = tris.iter().map(|t| (t[0] + t[1] + t[2]) / 3.0).collect();
         let mut order: Vec<u32> = (0..tris.len() as u32).collect();
         let mut nodes = vec![Node { lo: [0.0; 3], hi: [0.0; 3], start: 0, count: 0 }];
         // Iterative build: (node, range).
@@ -113,6 +103,7 @@ impl Bvh {
         if self.tris.is_empty() {
             return;
         }
+        let (ov, dv) = (V3::from(o), V3::from(d));
         let mut stack = vec![0usize];
         while let Some(ni) = stack.pop() {
             let n = &self.nodes[ni];
@@ -125,7 +116,7 @@ impl Bvh {
                 continue;
             }
             for &t in &self.order[n.start as usize..(n.start + n.count) as usize] {
-                if let Some(s) = intersect(&self.tris[t as usize], o, d) {
+                if let Some(s) = intersect(&self.tris[t as usize], &ov, &dv) {
                     if s >= s_min && s <= s_max {
                         out.push(Crossing { s, triangle: t });
                     }
@@ -143,6 +134,7 @@ impl Bvh {
     pub fn closest_within(&self, p: [f64; 3], bound: f64) -> Option<(f64, [f64; 3], u32)> {
         let mut best: Option<(f64, [f64; 3], u32)> = None;
         let mut best_d2 = bound * bound;
+        let pv = V3::from(p);
         let mut stack = vec![0usize];
         if self.tris.is_empty() {
             return None;
@@ -165,12 +157,11 @@ impl Bvh {
                 continue;
             }
             for &t in &self.order[n.start as usize..(n.start + n.count) as usize] {
-                let q = closest_on_triangle(p, &self.tris[t as usize]);
-                let e = sub(q, p);
-                let d2 = dot(e, e);
+                let q = closest_point(&pv, &self.tris[t as usize]);
+                let d2 = (q - pv).norm_squared();
                 if d2 < best_d2 {
                     best_d2 = d2;
-                    best = Some((d2.sqrt(), q, t));
+                    best = Some((d2.sqrt(), q.into(), t));
                 }
             }
         }
@@ -214,86 +205,88 @@ fn box_dist2(n: &Node, p: [f64; 3]) -> f64 {
 
 /// Möller–Trumbore: the line parameter of the crossing with triangle `t`, if any
 /// (barycentrics within [`BARY_EPS`] of the triangle; lines in the triangle's plane miss).
-fn intersect(t: &[[f64; 3]; 3], o: [f64; 3], d: [f64; 3]) -> Option<f64> {
-    let e1 = sub(t[1], t[0]);
-    let e2 = sub(t[2], t[0]);
-    let pv = cross(d, e2);
-    let det = dot(e1, pv);
-    let scale = dot(e1, e1).sqrt() * dot(e2, e2).sqrt() * dot(d, d).sqrt();
+fn intersect(t: &[V3; 3], o: &V3, d: &V3) -> Option<f64> {
+    let e1 = t[1] - t[0];
+    let e2 = t[2] - t[0];
+    let pv = d.cross(&e2);
+    let det = e1.dot(&pv);
+    let scale = e1.norm() * e2.norm() * d.norm();
     if det.abs() <= 1e-14 * scale || det.is_nan() {
         return None;
     }
     let inv = 1.0 / det;
-    let tv = sub(o, t[0]);
-    let u = dot(tv, pv) * inv;
+    let tv = o - t[0];
+    let u = tv.dot(&pv) * inv;
     if !(-BARY_EPS..=1.0 + BARY_EPS).contains(&u) {
         return None;
     }
-    let qv = cross(tv, e1);
-    let v = dot(d, qv) * inv;
+    let qv = tv.cross(&e1);
+    let v = d.dot(&qv) * inv;
     if v < -BARY_EPS || u + v > 1.0 + BARY_EPS {
         return None;
     }
-    Some(dot(e2, qv) * inv)
+    Some(e2.dot(&qv) * inv)
 }
 
 /// The closest point of triangle `t` to `p` (Ericson, *Real-Time Collision Detection* 5.1.5).
 pub fn closest_on_triangle(p: [f64; 3], t: &[[f64; 3]; 3]) -> [f64; 3] {
+    closest_point(&V3::from(p), &t.map(V3::from)).into()
+}
+
+/// [`closest_on_triangle`] on nalgebra vectors.
+fn closest_point(p: &V3, t: &[V3; 3]) -> V3 {
     let (a, b, c) = (t[0], t[1], t[2]);
-    let ab = sub(b, a);
-    let ac = sub(c, a);
-    let ap = sub(p, a);
-    let d1 = dot(ab, ap);
-    let d2 = dot(ac, ap);
+    let ab = b - a;
+    let ac = c - a;
+    let ap = p - a;
+    let d1 = ab.dot(&ap);
+    let d2 = ac.dot(&ap);
     if d1 <= 0.0 && d2 <= 0.0 {
         return a;
     }
-    let bp = sub(p, b);
-    let d3 = dot(ab, bp);
-    let d4 = dot(ac, bp);
+    let bp = p - b;
+    let d3 = ab.dot(&bp);
+    let d4 = ac.dot(&bp);
     if d3 >= 0.0 && d4 <= d3 {
         return b;
     }
     let vc = d1 * d4 - d3 * d2;
     if vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0 {
         let v = d1 / (d1 - d3);
-        return add_scaled(a, ab, v);
+        return a + ab * v;
     }
-    let cp = sub(p, c);
-    let d5 = dot(ab, cp);
-    let d6 = dot(ac, cp);
+    let cp = p - c;
+    let d5 = ab.dot(&cp);
+    let d6 = ac.dot(&cp);
     if d6 >= 0.0 && d5 <= d6 {
         return c;
     }
     let vb = d5 * d2 - d1 * d6;
     if vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0 {
         let w = d2 / (d2 - d6);
-        return add_scaled(a, ac, w);
+        return a + ac * w;
     }
     let va = d3 * d6 - d5 * d4;
     if va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0 {
         let w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
-        return add_scaled(b, sub(c, b), w);
+        return b + (c - b) * w;
     }
     let denom = va + vb + vc;
     if denom.abs() < 1e-300 {
         // Degenerate (collinear) triangle: the best of its three edges.
-        let cands = [seg_closest(p, a, b), seg_closest(p, b, c), seg_closest(p, a, c)];
-        return cands
-            .into_iter()
-            .min_by(|x, y| dot(sub(*x, p), sub(*x, p)).total_cmp(&dot(sub(*y, p), sub(*y, p))))
-            .unwrap_or(a);
+        let cands = [seg_closest(p, &a, &b), seg_closest(p, &b, &c), seg_closest(p, &a, &c)];
+        return cands.into_iter().min_by(|x, y| (x - p).norm_squared().total_cmp(&(y - p).norm_squared())).unwrap_or(a);
     }
     let v = vb / denom;
     let w = vc / denom;
-    add_scaled(add_scaled(a, ab, v), ac, w)
+    a + ab * v + ac * w
 }
 
-fn seg_closest(p: [f64; 3], a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    let ab = sub(b, a);
-    let l2 = dot(ab, ab);
+fn seg_closest(p: &V3, a: &V3, b: &V3) -> V3 {
+    let ab = b - a;
+    let l2 = ab.norm_squared();
     if l2 == 0.0 {
-        return a;
+        return *a;
     }
-    add_scaled(a, ab, (dot(sub(p, a), ab) / l2).clamp(0.0, 1.0))
+    a + ab * ((p - a).dot(&ab) / l2).clamp(0.0, 1.0)
 }
