@@ -95,12 +95,18 @@ fi
 check fmt cargo fmt --all --check
 check biome biome ci --colors=off --error-on-warnings .
 check clippy cargo clippy --all-targets -- -D warnings
+check clippy-wasm cargo clippy -p morph-wasm --target wasm32-unknown-unknown --all-targets -- -D warnings
+check module-graph python3 scripts/check_module_graph.py
+check core-no-js bash scripts/check_core_deps.sh
+check kernel-generated bash scripts/check_kernel.sh
+check case-copies bash scripts/check_case_copies.sh
 check doc env RUSTDOCFLAGS=-Dwarnings cargo doc -p morph-core --no-deps
+check doc-wasm env RUSTDOCFLAGS=-Dwarnings cargo doc -p morph-wasm --target wasm32-unknown-unknown --no-deps
 tests cargo-test cargo_counts cargo test --profile fasttest
-tests wasm-test cargo_counts wasm-pack test --node --release crates/morph-core
-tests wasm-chrome cargo_counts env WASM_BINDGEN_USE_BROWSER=1 wasm-pack test --headless --chrome --release crates/morph-core --test wasm
+tests wasm-test cargo_counts wasm-pack test --node --release crates/morph-wasm
+tests wasm-chrome cargo_counts env WASM_BINDGEN_USE_BROWSER=1 wasm-pack test --headless --chrome --release crates/morph-wasm --test wasm
 
-if check wasm-build wasm-pack build crates/morph-core --release --target web --out-dir ../../web/pkg; then
+if check wasm-build wasm-pack build crates/morph-wasm --release --target web --out-dir ../../web/pkg --out-name morph_core; then
   check tsc tsc --noEmit -p .
   # The unit tests import web/pkg's module (not initialised): after the wasm build.
   tests unit unit_counts vitest run
