@@ -68,11 +68,17 @@ fn the_estimate_bounds_the_exact_factor_and_the_extrapolation_errs_large() {
 fn large_problems_are_refused_with_the_estimate() {
     // 2 000 quads at 64 steps (the 313 s, 5.7 GB): refused before any work.
     let p = grid(50, 40, 64);
-    let t0 = std::time::Instant::now();
-    let e = solve(&p, &SolveOptions::default(), &mut |_| true).err().unwrap();
+    // Before any work: no iteration reports progress (a timed bound would drift with load).
+    let mut reports = 0;
+    let e = solve(&p, &SolveOptions::default(), &mut |_| {
+        reports += 1;
+        true
+    })
+    .err()
+    .unwrap();
     assert!(matches!(&e, MorphError::WorkTooLarge(m) if m.contains("GiB")), "{e}");
     assert_eq!(e.code(), "work-too-large");
-    assert!(t0.elapsed().as_secs_f64() < 10.0, "{:?}", t0.elapsed());
+    assert_eq!(reports, 0, "the solve started before it was refused");
     println!("{e}");
     // 1 000 quads at 64 steps is accepted.
     let (_, _, bytes) = work_estimate(&grid(40, 25, 64), 64).unwrap();
