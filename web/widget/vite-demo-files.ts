@@ -28,6 +28,8 @@ export function demoFiles(): Plugin {
     name: 'actual-morph:demo-files',
     configureServer(server) {
       server.middlewares.use('/demos/', (req, res, next) => {
+        // Module imports of the same files (`/demos/bar-arch.json?import`) are Vite's to transform.
+        if ((req.url ?? '').includes('?') || req.headers['sec-fetch-dest'] === 'script') return next();
         const name = decodeURIComponent((req.url ?? '').split('?')[0]!.replace(/^\//, ''));
         if (!demoNames().includes(name)) return next();
         res.setHeader('Content-Type', TYPES[name.split('.').pop()!] ?? 'application/octet-stream');
