@@ -3,6 +3,7 @@
 import { SolverError } from '../../web/session/errors';
 import type { SolverPort } from '../../web/session/session';
 import type { RunOptions } from '../../web/solver/client';
+import type { Problem } from '../../web/solver/problem';
 import type { PathResult, SolveInput } from '../../web/solver/protocol';
 
 export interface Call {
@@ -76,3 +77,27 @@ export function path2d(
 
 /** Let the promise callbacks run. */
 export const flush = () => new Promise<void>((r) => setTimeout(r, 0));
+
+/** A unit square morphing to a wider rectangle (one quad, two keys). */
+export function square(dx = 1): Problem {
+  return {
+    quads: [[0, 1, 2, 3]],
+    keys: [
+      [
+        [0, 0],
+        [1, 0],
+        [1, 1],
+        [0, 1],
+      ],
+      [
+        [0, 0],
+        [1 + dx, 0],
+        [1 + dx, 1],
+        [0, 1],
+      ],
+    ],
+    material: { young: 1, poisson: 0.3 },
+    steps: 4,
+    pins: [],
+  };
+}

@@ -1,31 +1,10 @@
 import { describe, expect, it } from 'vitest';
 import { LazySolver } from '../../web/session/lazy';
 import { MorphSession } from '../../web/session/session';
-import type { Problem } from '../../web/solver/problem';
 import type { SolveInput } from '../../web/solver/protocol';
-import { FakeSolver, flush, path2d } from './fake-solver';
+import { FakeSolver, flush, path2d, square } from './fake-solver';
 
-const problem: Problem = {
-  quads: [[0, 1, 2, 3]],
-  keys: [
-    [
-      [0, 0],
-      [1, 0],
-      [1, 1],
-      [0, 1],
-    ],
-    [
-      [0, 0],
-      [2, 0],
-      [2, 1],
-      [0, 1],
-    ],
-  ],
-  material: { young: 1, poisson: 0.3 },
-  steps: 4,
-  pins: [],
-};
-const input: SolveInput = { kind: 'plane', problem, options: { method: 'newton', init: 'linear' } };
+const input: SolveInput = { kind: 'plane', problem: square(), options: { method: 'newton', init: 'linear' } };
 
 /** A lazy port over fake solvers, counting how many it made. */
 function lazy() {

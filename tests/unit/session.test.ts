@@ -3,31 +3,7 @@ import { MorphSession, ladderFrames, signature, stepsOf, withSteps, type Session
 import { SolverError } from '../../web/session/errors';
 import type { Problem } from '../../web/solver/problem';
 import type { SolveInput } from '../../web/solver/protocol';
-import { FakeSolver, flush, path2d } from './fake-solver';
-
-/** A unit square morphing to a wider rectangle (one quad, two keys). */
-function square(dx = 1): Problem {
-  return {
-    quads: [[0, 1, 2, 3]],
-    keys: [
-      [
-        [0, 0],
-        [1, 0],
-        [1, 1],
-        [0, 1],
-      ],
-      [
-        [0, 0],
-        [1 + dx, 0],
-        [1 + dx, 1],
-        [0, 1],
-      ],
-    ],
-    material: { young: 1, poisson: 0.3 },
-    steps: 4,
-    pins: [],
-  };
-}
+import { FakeSolver, flush, path2d, square } from './fake-solver';
 
 function input(p: Problem = square(), init: 'linear' | 'arap' = 'linear'): Extract<SolveInput, { kind: 'plane' }> {
   return { kind: 'plane', problem: p, options: { method: 'newton', init } };
