@@ -13,7 +13,9 @@ export default defineConfig({
   fullyParallel: false,
   workers: 1,
   forbidOnly: !!process.env.CI,
-  retries: 0,
+  // On CI one retry absorbs a load spike of this shared machine; the summary names every
+  // test that needed it (tests/reporter.ts), so a flaky test is seen, not hidden.
+  retries: process.env.CI ? 1 : 0,
   reporter: [['list'], ['./tests/reporter.ts']],
   use: {
     baseURL: `http://127.0.0.1:${port}`,

@@ -130,5 +130,9 @@ fi
 
 printf '\n==> summary (%ss, logs in %s)\n' "$((SECONDS - T_ALL))" "$LOGS"
 printf '  %s\n' "${RESULTS[@]}"
+# The failed (and retried-then-passed) tests by name, so the tail of the output says which one broke.
+for log in "$LOGS"/*.log; do
+  strip_ansi <"$log" | grep -E '^playwright (failed|flaky): |^test .* \.\.\. FAILED$|^ *(×|FAIL) ' | head -n 20 | sed "s|^|  $(basename "$log" .log): |"
+done
 echo "$PASSED passed, $FAILED failed"
 [ "$FAILED" -eq 0 ]
