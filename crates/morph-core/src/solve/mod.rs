@@ -131,6 +131,7 @@ pub mod objective;
 pub mod ordering;
 pub mod prolong;
 pub mod scale;
+pub mod timegrid;
 
 /// What an optimiser reports after each iteration (for progress and cancellation).
 #[derive(Clone, Copy, Debug)]

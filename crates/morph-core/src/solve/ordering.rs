@@ -98,6 +98,11 @@ impl SpaceTime {
         Some(SpaceTime { per_frame, dofs, adj, chains })
     }
 
+    /// Runs of consecutive coupled slots: (first slot, slot count), in slot order.
+    pub fn chains(&self) -> &[(usize, usize)] {
+        &self.chains
+    }
+
     /// Frame after frame, each frame in a Cuthill–McKee order of the mesh graph (BFS from a
     /// pseudo-peripheral vertex): eliminating a frame then reaches into the next frame
     /// only a band at a time, so each column holds about one frame plus a band.
