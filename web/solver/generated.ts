@@ -39,6 +39,8 @@ export interface SolveReport {
 
 /** One level of the solve (morph-core `solve::LevelReport`). */
 export interface LevelReport {
+  /** Newton: conjugate-gradient iterations preconditioned by an earlier factorisation at this level (steps solved without factoring), 0 for the other methods. Absent in files written before it was added. */
+  cg_iterations?: number;
   /** U (Eq. 8, no ½) at the end of this level. */
   energy: number;
   /** Sparse Cholesky factorisations at this level (Newton; failed ones included), 0 for the other methods. */

@@ -62,3 +62,18 @@ fn gymnast_ab() {
 fn gymnast_abc() {
     check("gymnast-abc");
 }
+
+/// Newton solves some steps by conjugate gradients preconditioned with an earlier
+/// factorisation (fewer factorisations than iterations) and still meets the reference at
+/// every level (`check` above runs the same solve).
+#[test]
+fn newton_reuses_factorisations() {
+    let sol = solve(&load("gymnast-ab"), &SolveOptions::default(), &mut |_| true).unwrap();
+    let levels = &sol.report.levels;
+    let cg: usize = levels.iter().map(|l| l.cg_iterations).sum();
+    let factorizations: usize = levels.iter().map(|l| l.factorizations).sum();
+    let iterations: usize = levels.iter().map(|l| l.iterations).sum();
+    assert!(cg > 0, "no conjugate-gradient step");
+    assert!(factorizations < iterations, "{factorizations} factorisations for {iterations} iterations");
+    assert!(sol.report.converged);
+}

@@ -805,6 +805,7 @@ fn sample_solution(n_frames: usize) -> Solution {
                 frames: n_frames,
                 iterations: 12,
                 factorizations: 13,
+                cg_iterations: 4,
                 energy: 0.123,
                 gradient_norm: 1e-11,
                 time_ms: 1.5,
@@ -968,10 +969,15 @@ fn path_output_has_the_schema_fields() {
         let d = &s["$defs"][def];
         let keys: Vec<&String> = value.as_object().unwrap().keys().collect();
         let mut required = strings(&d["required"]);
+        // Written always, optional in the schema: path files from before it lack it.
+        if def == "levelReport" {
+            assert!(d["properties"].get("cg_iterations").is_some() && !required.contains(&"cg_iterations".into()));
+            required.push("cg_iterations".into());
+        }
         required.sort();
         let mut keys: Vec<String> = keys.into_iter().cloned().collect();
         keys.sort();
-        assert_eq!(keys, required, "{def}: serde writes exactly the required fields");
+        assert_eq!(keys, required, "{def}: serde writes exactly the required fields (and cg_iterations)");
     }
     let stops = strings(&s["$defs"]["levelReport"]["properties"]["stop"]["enum"]);
     for stop in [StopReason::Converged, StopReason::MaxIterations, StopReason::LineSearchFailed, StopReason::NoUnknowns]

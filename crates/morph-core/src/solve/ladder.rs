@@ -423,7 +423,7 @@ fn run_levels(
         let frames = path.n_frames;
         let mut obj = Objective::new(mesh, f, frames, &fm, std::mem::take(&mut path.coords));
         (obj.zero_energy, obj.zero_gradient) = (scale.zero_energy(), scale.zero_gradient());
-        let mut factorizations = 0;
+        let mut stats = newton::NewtonStats::default();
         let mut user_cancelled = false;
         let mut cb = |it: &IterInfo| {
             let go = progress(&Progress {
@@ -442,7 +442,7 @@ fn run_levels(
         let pattern = (opts.method == Method::Newton).then(|| HessianPattern::new(mesh, frames, &fm));
         let outcome = match (opts.method, &pattern) {
             (Method::Newton, Some(pattern)) => {
-                newton::minimize(&mut obj, pattern, &newton_settings, &mut factorizations, &mut cb)
+                newton::minimize(&mut obj, pattern, &newton_settings, &mut stats, &mut cb)
             }
             (Method::Lbfgs, _) => lbfgs::minimize(&mut obj, &opts.first_order, &mut cb),
             _ => gradient::minimize(&mut obj, &opts.first_order, &mut cb),
@@ -455,7 +455,8 @@ fn run_levels(
             steps: s,
             frames,
             iterations: outcome.iterations,
-            factorizations,
+            factorizations: stats.factorizations,
+            cg_iterations: stats.cg_iterations,
             energy: outcome.energy,
             gradient_norm: outcome.gradient_norm,
             time_ms: now_ms() - tl,

@@ -91,6 +91,9 @@ pub struct LevelReport {
     pub iterations: usize,
     /// Sparse Cholesky factorisations (Newton; failed ones included), 0 otherwise.
     pub factorizations: usize,
+    /// Newton: conjugate-gradient iterations preconditioned by an earlier factorisation
+    /// (steps solved without factoring), 0 otherwise.
+    pub cg_iterations: usize,
     pub energy: f64,
     /// Euclidean norm of the gradient over the free coordinates at the end.
     pub gradient_norm: f64,

@@ -4,7 +4,13 @@
 //! fixed per level) and factors H + μI by sparse Cholesky (faer, space-time or AMD ordering, symbolic
 //! analysis done once per level). μ starts at 0 and grows ×10 while the factorisation finds
 //! H + μI not positive definite (the path energy is not convex far from the optimum);
-//! it shrinks ×10 after each accepted step. Convergence: the Newton decrement
+//! it shrinks ×10 after each accepted step. While μ = 0 the Hessian is first tried
+//! without factoring it: conjugate gradients on the exact H, preconditioned by the last
+//! factorisation (of an earlier iterate's H), which near the optimum changes little; a
+//! few iterations cost far less than a factorisation, and when they do not converge (or
+//! meet non-positive curvature) the step is factored as before. The stop tests below read
+//! a CG step only when it was solved to 1 % of the test's own threshold (see
+//! [`newton_cg`]). Convergence: the Newton decrement
 //! λ² = −∇Uᵀp ≤ `rtol`·U (or ≤ `atol`), or a full undamped step taken from
 //! λ² ≤ 0.1·√rtol·U (quadratic convergence then puts the next decrement below the test),
 //! or U ≤ the objective's `zero_energy` (U ≥ 0: a rigid motion's optimum is U = 0, where
@@ -16,7 +22,7 @@ use super::ordering;
 use super::{IterInfo, LevelOutcome, StopReason};
 use crate::energy::HessianPattern;
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
-use faer::sparse::linalg::cholesky::SymbolicCholesky;
+use faer::sparse::linalg::cholesky::{LltRef, SymbolicCholesky};
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
 use faer::{Conj, MatMut, Par, Side};
 
@@ -29,6 +35,8 @@ struct Factor<'p> {
     symbolic: SymbolicCholesky<u32>,
     l_values: Vec<f64>,
     mem: MemBuffer,
+    /// `l_values` hold the last successful factorisation (a failed one overwrites them).
+    valid: bool,
 }
 
 impl<'p> Factor<'p> {
@@ -41,7 +49,18 @@ impl<'p> Factor<'p> {
             symbolic.solve_in_place_scratch::<f64>(1, Par::Seq),
         );
         let mem = MemBuffer::try_new(req).ok()?;
-        Some(Factor { pattern: sym, l_values: vec![0.0; symbolic.len_val()], symbolic, mem })
+        Some(Factor { pattern: sym, l_values: vec![0.0; symbolic.len_val()], symbolic, mem, valid: false })
+    }
+
+    /// Solve with the last successful factorisation in place (M⁻¹·rhs, a preconditioner).
+    fn apply(&mut self, rhs: &mut [f64]) {
+        let n = rhs.len();
+        LltRef::new(&self.symbolic, &self.l_values).solve_in_place_with_conj(
+            Conj::No,
+            MatMut::from_column_major_slice_mut(rhs, n, 1),
+            Par::Seq,
+            MemStack::new(&mut self.mem),
+        );
     }
 
     /// Factor the matrix with lower-triangle `values` and solve for `rhs` in place;
@@ -59,6 +78,7 @@ impl<'p> Factor<'p> {
             Default::default(),
         ) {
             Ok(llt) => {
+                self.valid = true;
                 let n = rhs.len();
                 llt.solve_in_place_with_conj(
                     Conj::No,
@@ -68,13 +88,127 @@ impl<'p> Factor<'p> {
                 );
                 true
             }
-            Err(_) => false,
+            Err(_) => {
+                self.valid = false;
+                false
+            }
         }
     }
 }
 
+/// y = H·v for the symmetric matrix with lower-triangle CSC `values` (diagonal first in
+/// each column).
+fn sym_matvec(pattern: &HessianPattern, values: &[f64], v: &[f64], y: &mut [f64]) {
+    y.fill(0.0);
+    for c in 0..pattern.n {
+        let (a, b) = (pattern.col_ptr[c] as usize, pattern.col_ptr[c + 1] as usize);
+        let vc = v[c];
+        let mut acc = values[a] * vc;
+        for (&h, &r) in values[a + 1..b].iter().zip(&pattern.row_idx[a + 1..b]) {
+            let r = r as usize;
+            y[r] += h * vc;
+            acc += h * v[r];
+        }
+        y[c] += acc;
+    }
+}
+
+/// Relative residual (in the preconditioner's norm) at which a conjugate-gradient Newton
+/// step counts as solved away from the optimum (an inexact Newton step: the iteration
+/// counts of exact Newton were unchanged on the reference and scale cases).
+const CG_TOL: f64 = 1e-2;
+
+/// Conjugate-gradient iterations tried before a Newton step is factored instead. One
+/// iteration (two triangular solves with the factor, one product with H: memory-bound)
+/// measured 1/12–1/22 of a numeric factorisation from bar-arch to bar224 at 64 steps, so
+/// a failed attempt costs at most about half a factorisation.
+const CG_MAX_ITERATIONS: usize = 6;
+
+/// Work buffers of [`newton_cg`].
+struct CgWork {
+    r: Vec<f64>,
+    z: Vec<f64>,
+    d: Vec<f64>,
+    hd: Vec<f64>,
+}
+
+/// Solve H·p = −g by conjugate gradients preconditioned with the last undamped
+/// factorisation M (of an earlier iterate's Hessian) within [`CG_MAX_ITERATIONS`], until
+/// the residual r has rᵀM⁻¹r ≤ `CG_TOL`²·gᵀM⁻¹g, or ≤ min(that, `tight`) once gᵀM⁻¹g is
+/// below `tight_below` (near the optimum, where the caller's stop tests may pass). `Err`
+/// if H shows a direction of non-positive curvature or the residual does not fall that
+/// far in time: then the caller factors H itself. Either way, the iterations it took.
+///
+/// `Ok((k, exact))`: `exact` says the caller's stop tests may read this step. The
+/// decrement −gᵀp of CG is a lower bound of the exact gᵀH⁻¹g, short by ‖p − p*‖²_H =
+/// rᵀH⁻¹r; with M ≈ H that is ≈ rᵀM⁻¹r ≤ `tight`. M ≈ H along g is checked: −gᵀp within
+/// a factor 2 of gᵀM⁻¹g (a stale M stiffer than H, which would hide a decrement, fails it).
+fn newton_cg(
+    factor: &mut Factor,
+    pattern: &HessianPattern,
+    values: &[f64],
+    g: &[f64],
+    p: &mut [f64],
+    w: &mut CgWork,
+    (tight_below, tight): (f64, f64),
+) -> Result<(usize, bool), usize> {
+    p.fill(0.0);
+    for (r, gi) in w.r.iter_mut().zip(g) {
+        *r = -gi;
+    }
+    w.z.copy_from_slice(&w.r);
+    factor.apply(&mut w.z);
+    let mut rz = dot(&w.r, &w.z);
+    if rz.is_nan() || rz <= 0.0 {
+        return Err(0);
+    }
+    let rz0 = rz;
+    let near = rz0 <= tight_below;
+    let stop = if near { (CG_TOL * CG_TOL * rz0).min(tight) } else { CG_TOL * CG_TOL * rz0 };
+    w.d.copy_from_slice(&w.z);
+    for k in 1..=CG_MAX_ITERATIONS {
+        sym_matvec(pattern, values, &w.d, &mut w.hd);
+        let curvature = dot(&w.d, &w.hd);
+        if curvature.is_nan() || curvature <= 0.0 {
+            return Err(k);
+        }
+        let alpha = rz / curvature;
+        for (pi, di) in p.iter_mut().zip(&w.d) {
+            *pi += alpha * di;
+        }
+        for (ri, hdi) in w.r.iter_mut().zip(&w.hd) {
+            *ri -= alpha * hdi;
+        }
+        w.z.copy_from_slice(&w.r);
+        factor.apply(&mut w.z);
+        let rz_new = dot(&w.r, &w.z);
+        if rz_new.is_nan() {
+            return Err(k);
+        }
+        if rz_new <= stop {
+            let decrement = -dot(g, p);
+            return Ok((k, near && decrement >= 0.5 * rz0 && decrement <= 2.0 * rz0));
+        }
+        let beta = rz_new / rz;
+        rz = rz_new;
+        for (di, zi) in w.d.iter_mut().zip(&w.z) {
+            *di = zi + beta * *di;
+        }
+    }
+    Err(CG_MAX_ITERATIONS)
+}
+
 /// Smallest non-zero damping, relative to the mean Hessian diagonal.
 const MU_MIN: f64 = 1e-6;
+
+/// Work counted over one level.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct NewtonStats {
+    /// Numeric factorisations, failed ones (H + μI not positive definite) included.
+    pub factorizations: usize,
+    /// Conjugate-gradient iterations (each: two triangular solves and one product with H).
+    pub cg_iterations: usize,
+}
 
 /// Newton settings.
 #[derive(Clone, Copy, Debug)]
@@ -96,7 +230,7 @@ pub fn minimize(
     obj: &mut Objective,
     pattern: &HessianPattern,
     s: &NewtonSettings,
-    factorizations: &mut usize,
+    stats: &mut NewtonStats,
     on_iter: &mut dyn FnMut(&IterInfo) -> bool,
 ) -> Option<LevelOutcome> {
     let n = obj.fm.n_free;
@@ -113,6 +247,8 @@ pub fn minimize(
     let mut p = vec![0.0; n];
     let mut x_new = vec![0.0; n];
     let mut mu_reg = 0.0f64;
+    let mut factor_undamped = false;
+    let mut cg_work = CgWork { r: vec![0.0; n], z: vec![0.0; n], d: vec![0.0; n], hd: vec![0.0; n] };
     let mut last = (f64::INFINITY, f64::INFINITY);
     for it in 0..s.max_iterations {
         let e = obj.hessian(pattern, &x, &mut g, &mut values)?;
@@ -128,7 +264,7 @@ pub fn minimize(
         }
         if gn <= obj.zero_gradient {
             // Stationary at the problem's scale: a minimum if H is positive definite.
-            *factorizations += 1;
+            stats.factorizations += 1;
             p.copy_from_slice(&g);
             let stop = if factor.solve(&values, &mut p) { StopReason::Converged } else { StopReason::Stationary };
             return Some(LevelOutcome { iterations: it, energy: e, gradient_norm: gn, stop });
@@ -136,29 +272,54 @@ pub fn minimize(
         let scale = (0..n).map(|c| values[pattern.col_ptr[c] as usize].abs()).sum::<f64>() / n as f64;
         let scale = if scale > 0.0 { scale } else { 1.0 };
         let mut accepted = false;
+        // With the model trusted (μ = 0), first try conjugate gradients preconditioned by
+        // the last factorisation; a failure costs at most half a factorisation's work.
+        let mut try_cg = mu_reg == 0.0 && factor.valid && factor_undamped;
+        // Below √rtol·U the stop after a full step may apply: solve to 1 % of rtol·U.
+        let tight = (s.rtol.sqrt() * e.abs(), 1e-2 * (s.rtol * e.abs()).max(s.atol));
         for _attempt in 0..40 {
-            shifted.copy_from_slice(&values);
-            if mu_reg > 0.0 {
-                for c in 0..n {
-                    shifted[pattern.col_ptr[c] as usize] += mu_reg * scale;
+            let by_cg = std::mem::take(&mut try_cg);
+            let exact;
+            if by_cg {
+                match newton_cg(&mut factor, pattern, &values, &g, &mut p, &mut cg_work, tight) {
+                    Ok((k, cg_exact)) => {
+                        stats.cg_iterations += k;
+                        exact = cg_exact;
+                    }
+                    Err(k) => {
+                        stats.cg_iterations += k;
+                        continue;
+                    }
                 }
-            }
-            *factorizations += 1;
-            for i in 0..n {
-                p[i] = -g[i];
-            }
-            if !factor.solve(&shifted, &mut p) {
-                mu_reg = (mu_reg * 10.0).max(MU_MIN);
-                continue;
+            } else {
+                shifted.copy_from_slice(&values);
+                if mu_reg > 0.0 {
+                    for c in 0..n {
+                        shifted[pattern.col_ptr[c] as usize] += mu_reg * scale;
+                    }
+                }
+                stats.factorizations += 1;
+                for i in 0..n {
+                    p[i] = -g[i];
+                }
+                exact = true;
+                if !factor.solve(&shifted, &mut p) {
+                    mu_reg = (mu_reg * 10.0).max(MU_MIN);
+                    continue;
+                }
+                factor_undamped = mu_reg == 0.0;
             }
             let slope = dot(&g, &p);
             if !slope.is_finite() || slope >= 0.0 {
-                mu_reg = (mu_reg * 10.0).max(MU_MIN);
+                if !by_cg {
+                    mu_reg = (mu_reg * 10.0).max(MU_MIN);
+                }
                 continue;
             }
             let decrement = -slope;
             // A damped decrement underestimates the true one; trust it only for tiny μ.
-            if mu_reg < MU_MIN && (decrement <= s.rtol * e.abs() || decrement <= s.atol) {
+            // The stop tests read factored steps and CG steps solved to `tight` only.
+            if exact && mu_reg < MU_MIN && (decrement <= s.rtol * e.abs() || decrement <= s.atol) {
                 return Some(LevelOutcome {
                     iterations: it,
                     energy: e,
@@ -172,7 +333,7 @@ pub fn minimize(
                     // An undamped full step from a decrement below √rtol·U lands, with
                     // Newton's quadratic convergence, at a decrement of order rtol·U or
                     // less: stop without factoring once more to confirm it.
-                    if alpha == 1.0 && mu_reg == 0.0 && decrement <= s.rtol.sqrt() * 1e-1 * e.abs() {
+                    if exact && alpha == 1.0 && mu_reg == 0.0 && decrement <= s.rtol.sqrt() * 1e-1 * e.abs() {
                         let gn = obj.gradient(&x, &mut g).map(|_| norm(&g)).unwrap_or(f64::NAN);
                         return Some(LevelOutcome {
                             iterations: it + 1,
@@ -199,7 +360,10 @@ pub fn minimize(
                             stop: StopReason::Converged,
                         });
                     }
-                    mu_reg = (mu_reg * 10.0).max(MU_MIN);
+                    // A conjugate-gradient step that fails is retried exactly first.
+                    if !by_cg {
+                        mu_reg = (mu_reg * 10.0).max(MU_MIN);
+                    }
                 }
             }
         }
