@@ -103,9 +103,12 @@ fn fixed_frames(keys: &[Vec<f64>], steps: usize) -> Vec<bool> {
     (0..frame_count(keys.len(), steps)).map(|f| f % steps == 0 || keys[f / steps] == keys[f / steps + 1]).collect()
 }
 
-/// A caller's start path with its key frames and pinned nodes reset to the problem's
-/// (non-finite coordinates are replaced by the linear blend's).
-fn given_start(problem: &Problem, start: &Path, steps: usize) -> Path {
+/// A caller's start path with its key frames and pinned nodes set to the problem's
+/// (non-finite coordinates are replaced by the linear blend's). Where a key moved since
+/// the start was solved (an editor drag), each segment's frames take the linear blend of
+/// its two keys' corrections, so the start stays smooth in time rather than jumping at
+/// the key; if that folds an element, the keys alone are reset.
+fn given_start(problem: &Problem, f: Functional, start: &Path, steps: usize) -> Path {
     let nd = problem.mesh.node_dofs();
     let linear = linear_path(&problem.keys, steps, nd);
     let mut path = start.clone();
@@ -114,15 +117,36 @@ fn given_start(problem: &Problem, start: &Path, steps: usize) -> Path {
             *c = *l;
         }
     }
-    for f in 0..path.n_frames {
-        if f % steps == 0 {
-            path.frame_mut(f).copy_from_slice(linear.frame(f));
+    let reset = |path: &mut Path| {
+        for fr in 0..path.n_frames {
+            if fr % steps == 0 {
+                path.frame_mut(fr).copy_from_slice(linear.frame(fr));
+            }
+            for &a in &problem.pins {
+                let (x, l) = (path.frame_mut(fr), linear.frame(fr));
+                x[nd * a..nd * (a + 1)].copy_from_slice(&l[nd * a..nd * (a + 1)]);
+            }
         }
-        for &a in &problem.pins {
-            let (x, l) = (path.frame_mut(f), linear.frame(f));
-            x[nd * a..nd * (a + 1)].copy_from_slice(&l[nd * a..nd * (a + 1)]);
+    };
+    let mut spread = path.clone();
+    let corrections: Vec<Vec<f64>> = (0..problem.keys.len())
+        .map(|k| linear.frame(k * steps).iter().zip(path.frame(k * steps)).map(|(l, c)| l - c).collect())
+        .collect();
+    for fr in 0..spread.n_frames {
+        let (k, j) = (fr / steps, fr % steps);
+        if j == 0 {
+            continue;
+        }
+        let t = j as f64 / steps as f64;
+        for (i, x) in spread.frame_mut(fr).iter_mut().enumerate() {
+            *x += (1.0 - t) * corrections[k][i] + t * corrections[k + 1][i];
         }
     }
+    reset(&mut spread);
+    if step_energies(&problem.mesh, f, &spread.coords, spread.n_frames).is_some() {
+        return spread;
+    }
+    reset(&mut path);
     path
 }
 
@@ -256,7 +280,7 @@ fn solve_in_units(
         }
     }
     let (levels, path) = match (&opts.start, init) {
-        (Some(start), _) => (vec![steps], given_start(problem, start, steps)),
+        (Some(start), _) => (vec![steps], given_start(problem, f, start, steps)),
         (None, Init::Arap) => (vec![steps], arap_path(mesh, &problem.keys, steps, &problem.pins)),
         (None, _) => (ladder(steps), linear_path(&problem.keys, ladder(steps)[0], mesh.node_dofs())),
     };

@@ -25,25 +25,63 @@ use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::sparse::linalg::cholesky::{LltRef, SymbolicCholesky};
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
 use faer::{Conj, MatMut, Par, Side};
+use std::cell::RefCell;
+use std::rc::Rc;
 
 /// Sparse Cholesky of matrices with one fixed lower-triangle pattern: the fill-reducing
-/// ordering and supernodal symbolic analysis once ([`ordering::analyse`]: AMD or a
+/// ordering and supernodal symbolic analysis once (or reused: [`analysis`]) ([`ordering::analyse`]: AMD or a
 /// space-time ordering, whichever needs fewer flops), then numeric factorisations into
 /// reused buffers (faer).
 struct Factor<'p> {
     pattern: SymbolicSparseColMatRef<'p, u32>,
-    symbolic: SymbolicCholesky<u32>,
+    symbolic: Rc<SymbolicCholesky<u32>>,
     l_values: Vec<f64>,
     mem: MemBuffer,
     /// `l_values` hold the last successful factorisation (a failed one overwrites them).
     valid: bool,
 }
 
+/// The last symbolic analysis and the pattern it is of. Re-solves of one problem at one
+/// step count (the editor's drags) have the same pattern: they skip the ordering and the
+/// analysis (about a third of a 16-step gymnast re-solve).
+struct LastAnalysis {
+    per_frame: usize,
+    col_ptr: Vec<u32>,
+    row_idx: Vec<u32>,
+    symbolic: Rc<SymbolicCholesky<u32>>,
+}
+
+thread_local! {
+    static LAST_ANALYSIS: RefCell<Option<LastAnalysis>> = const { RefCell::new(None) };
+}
+
+/// The analysis of `pattern`: the last one if it was of the same pattern, else a new one
+/// (which then becomes the last).
+fn analysis(pattern: &HessianPattern, per_frame: usize) -> Option<Rc<SymbolicCholesky<u32>>> {
+    let same =
+        |l: &LastAnalysis| l.per_frame == per_frame && l.col_ptr == pattern.col_ptr && l.row_idx == pattern.row_idx;
+    if let Some(hit) = LAST_ANALYSIS.with(|c| c.borrow().as_ref().filter(|l| same(l)).map(|l| l.symbolic.clone())) {
+        return Some(hit);
+    }
+    let n = pattern.n;
+    let sym = SymbolicSparseColMatRef::new_checked(n, n, &pattern.col_ptr, None, &pattern.row_idx);
+    let symbolic = Rc::new(ordering::analyse(sym, per_frame)?.symbolic);
+    LAST_ANALYSIS.with(|c| {
+        *c.borrow_mut() = Some(LastAnalysis {
+            per_frame,
+            col_ptr: pattern.col_ptr.clone(),
+            row_idx: pattern.row_idx.clone(),
+            symbolic: symbolic.clone(),
+        })
+    });
+    Some(symbolic)
+}
+
 impl<'p> Factor<'p> {
     fn new(pattern: &'p HessianPattern, per_frame: usize) -> Option<Self> {
         let n = pattern.n;
         let sym = SymbolicSparseColMatRef::new_checked(n, n, &pattern.col_ptr, None, &pattern.row_idx);
-        let symbolic = ordering::analyse(sym, per_frame)?.symbolic;
+        let symbolic = analysis(pattern, per_frame)?;
         let req = StackReq::or(
             symbolic.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default()),
             symbolic.solve_in_place_scratch::<f64>(1, Par::Seq),
