@@ -188,11 +188,10 @@ describe('MorphSession', () => {
     expect(first.input!.kind === 'plane' && first.input!.options).toMatchObject({ steps: 16, init: 'arap' });
     const start = first.opts!.start!;
     expect(start.length).toBe(17 * 8);
-    // Every other frame of the 32-step path (frame 2 → frame 1), plus the drag blended in.
-    expect(start[8]).toBe(200); // frame 1 ← frame 2; node 0 did not move
-    // Frame 8 (t = ½) ← frame 16; node 1 moved 0.1 in x on key B: half of it.
-    expect(start[8 * 8 + 2]).toBeCloseTo(1602 + 0.05, 12);
-    expect(start[16 * 8 + 2]).toBe(3202); // key frames are left as they were: the core resets them
+    // Every other frame of the 32-step path (frame 2 → frame 1); the drag is the core's to blend in.
+    expect(start[8]).toBe(200); // frame 1 ← frame 2
+    expect(start[8 * 8 + 2]).toBe(1602); // frame 8 ← frame 16
+    expect(start[16 * 8 + 2]).toBe(3202); // key frames as they were: the core sets them
     first.resolve(path2d(4, 17) as never);
     await l1;
     await flush();

@@ -42,24 +42,12 @@ describe('warmStart (2D)', () => {
     for (let f = 0; f <= 8; f++) expect(w[f * 12 + 5]).toBe(2 * f * 1000 + 5);
   });
 
-  it('blends a dragged key linearly into the frames of its segments, and leaves the others', () => {
+  it('leaves a dragged key to the core: the frames are the path’s, key frames included', () => {
     const p0 = strip(3);
-    // Node 4 of key 1 (the middle key) moved by (0.4, −0.2).
+    // Node 4 of key 1 (the middle key) moved by (0.4, −0.2): the core blends that in.
     const p1 = strip(3, (k, n) => (k === 1 && n === 4 ? [0.4, -0.2] : [0, 0]));
     const w = warmStart(source(p0, 4), p1, 4)!;
-    const at = (f: number, j: number) => w[f * 12 + j]! - f * 1000 - j;
-    for (let i = 0; i <= 4; i++) {
-      // Segment 0 (frames 0–4): t = i/4 of the change; segment 1 (frames 4–8): 1 − t.
-      const t = i / 4;
-      if (i > 0 && i < 4) {
-        expect(at(i, 8)).toBeCloseTo(0.4 * t, 12);
-        expect(at(i, 9)).toBeCloseTo(-0.2 * t, 12);
-        expect(at(4 + i, 8)).toBeCloseTo(0.4 * (1 - t), 12);
-      }
-      expect(at(i, 0)).toBe(0); // node 0 did not move
-    }
-    // Key frames are not blended: the core resets them to the problem's keys.
-    expect(at(4, 8)).toBe(0);
+    for (let f = 0; f <= 8; f++) for (const j of [0, 8, 9]) expect(w[f * 12 + j]).toBe(f * 1000 + j);
   });
 
   it('refuses a path that does not fit', () => {

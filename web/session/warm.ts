@@ -1,6 +1,7 @@
 // Warm starts: a start path for a new solve made from the path on screen, when that path
-// fits (same mesh, same number of keys). Pure functions over arrays; the core resets the
-// start's key frames and pinned nodes to the new problem's.
+// fits (same mesh, same number of keys). Pure functions over arrays; the core sets the
+// start's key frames and pinned nodes to the new problem's and blends a moved key's change
+// into its segments (morph-core `solve::ladder::given_start`).
 import type { Problem } from '../solver/problem';
 
 /** The path a warm start is made from: its frames, the problem it solves and its quads. */
@@ -20,10 +21,8 @@ export function sameQuads(a: readonly (readonly number[])[], b: readonly (readon
  * A 2D warm start for `problem` at `steps` per segment from `s`, if `s` has the same mesh
  * (quads and node count), the same number of keys and a step count that is a multiple of
  * `steps` (every stride-th frame is taken); else undefined. The keys' changes since that
- * path (a drag) are added to it, blended linearly in time within each segment, so the
- * frames next to a moved key follow it rather than leave a jump there (a jump starts
- * Newton where the Hessian is indefinite, which costs damped extra factorisations on
- * larger drags).
+ * path (a drag) are left to the core, which blends them linearly in time into each
+ * segment's frames.
  */
 export function warmStart(s: WarmSource, problem: Problem, steps: number): Float64Array | undefined {
   const nk = problem.keys.length;
@@ -36,24 +35,6 @@ export function warmStart(s: WarmSource, problem: Problem, steps: number): Float
   const stride = shownSteps / steps;
   const start = new Float64Array(((nk - 1) * steps + 1) * m);
   for (let f = 0; f <= (nk - 1) * steps; f++) start.set(s.frames.subarray(f * stride * m, (f * stride + 1) * m), f * m);
-  const delta = problem.keys.map((key, k) => {
-    const d = new Float64Array(m);
-    key.forEach(([x, y], n) => {
-      const [x0, y0] = s.problem.keys[k]![n]!;
-      d[2 * n] = x - x0;
-      d[2 * n + 1] = y - y0;
-    });
-    return d;
-  });
-  for (let k = 0; k + 1 < nk; k++) {
-    const [a, b] = [delta[k]!, delta[k + 1]!];
-    if (a.every((v) => v === 0) && b.every((v) => v === 0)) continue;
-    for (let i = 1; i < steps; i++) {
-      const t = i / steps;
-      const o = (k * steps + i) * m;
-      for (let j = 0; j < m; j++) start[o + j] += (1 - t) * a[j]! + t * b[j]!;
-    }
-  }
   return start;
 }
 

@@ -247,6 +247,28 @@ fn warm_start_from_the_optimum_is_already_converged() {
     assert!(matches!(solve(&p, &opts, &mut |_| true), Err(MorphError::BadOption(_))));
 }
 
+/// A key moved since the start was solved (an editor drag): the start blends the move into
+/// the segment's frames, and Newton needs as few iterations as for a small perturbation
+/// (with the key frame alone reset, the jump there took 7 on this drag).
+#[test]
+fn warm_start_blends_a_moved_key_into_its_segment() {
+    let p = load_case("gymnast-ab");
+    let cold = solve_with(&p, Method::Newton, Init::Linear, 16);
+    let mut dragged = p.clone();
+    let width = {
+        let xs: Vec<f64> = p.keys[1].iter().step_by(2).copied().collect();
+        xs.iter().cloned().fold(f64::NEG_INFINITY, f64::max) - xs.iter().cloned().fold(f64::INFINITY, f64::min)
+    };
+    dragged.keys[1][20] += 0.02 * width;
+    dragged.keys[1][21] += 0.02 * width;
+    let opts = SolveOptions { steps: Some(16), start: Some(cold.path.clone()), ..Default::default() };
+    let warm = solve(&dragged, &opts, &mut |_| true).unwrap();
+    let fresh = solve_with(&dragged, Method::Newton, Init::Linear, 16);
+    assert!(warm.report.converged);
+    assert!(rel(warm.energy, fresh.energy) < 1e-10, "{} vs {}", warm.energy, fresh.energy);
+    assert!(warm.report.levels[0].iterations <= 3, "{:?}", warm.report.levels);
+}
+
 #[test]
 fn equal_keys_rest_and_repeated_keys_split() {
     let p = load_case("gymnast-abc");
