@@ -99,11 +99,12 @@ fn main() {
                 setup_ms = ms(t);
                 if ok {
                     let t = Instant::now();
-                    let r =
-                        pcg(&pat.col_ptr, &pat.row_idx, &values, mu * scale, &mut tg, &b, &mut p_tg, 1e-6, 500, &mut w);
+                    let done = |_: f64, _: f64, rel: f64| rel <= 1e-6;
+                    let (cp, ri) = (&pat.col_ptr, &pat.row_idx);
+                    let r = pcg(cp, ri, &values, mu * scale, &mut tg, &b, &mut p_tg, &done, 500, &mut w);
                     solve_ms = ms(t);
                     if let Ok(k) = r {
-                        its = k;
+                        its = k.iterations;
                         tg_ok = true;
                         break;
                     }

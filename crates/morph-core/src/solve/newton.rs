@@ -19,6 +19,7 @@
 
 use super::objective::{backtrack, dot, norm, Objective};
 use super::ordering;
+use super::timegrid::{self, TimeGrid};
 use super::{IterInfo, LevelOutcome, StopReason};
 use crate::energy::HessianPattern;
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
@@ -78,10 +79,9 @@ fn analysis(pattern: &HessianPattern, per_frame: usize) -> Option<Rc<SymbolicCho
 }
 
 impl<'p> Factor<'p> {
-    fn new(pattern: &'p HessianPattern, per_frame: usize) -> Option<Self> {
+    fn new(pattern: &'p HessianPattern, symbolic: Rc<SymbolicCholesky<u32>>) -> Option<Self> {
         let n = pattern.n;
         let sym = SymbolicSparseColMatRef::new_checked(n, n, &pattern.col_ptr, None, &pattern.row_idx);
-        let symbolic = analysis(pattern, per_frame)?;
         let req = StackReq::or(
             symbolic.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default()),
             symbolic.solve_in_place_scratch::<f64>(1, Par::Seq),
@@ -236,6 +236,71 @@ fn newton_cg(
     Err(CG_MAX_ITERATIONS)
 }
 
+/// Factorisation multiply-adds per unknown ([`ordering::cholesky_flops`] of the chosen
+/// ordering ÷ unknowns) from which a level solves its Newton systems by conjugate
+/// gradients preconditioned with multigrid in time ([`timegrid`]) instead of the direct
+/// space-time factor. Measured at 64 steps (`examples/timegrid.rs`, docs/benchmarks.md):
+/// a PCG iteration costs ≈ 0.3–0.9 µs per unknown, and a solve to 1e-6 takes 15–22
+/// iterations, i.e. ≈ 7 µs per unknown with the setup, which a factorisation matches at
+/// ≈ 1.5e5 flops per unknown (bar224: 1.9e5, break-even; swirl256 3.3e5: 1.7× faster;
+/// the 1000-quad bar 1.4e6: 2.4× faster and 6× less memory). Below it (every reference
+/// case, and the lower ladder levels) the factor, reused as a preconditioner, wins.
+pub const TIME_GRID_FLOPS_PER_UNKNOWN: f64 = 1.0e5;
+
+/// Relative true residual to which a multigrid-in-time PCG step is solved where the stop
+/// tests may read it (the decrement −gᵀp then agreed with the factored one to ≤ 4e-9
+/// relative on the reference and scale cases).
+const TIME_GRID_RTOL: f64 = 1e-6;
+
+/// PCG iterations before a multigrid-in-time solve counts as failed (then μ grows).
+const TIME_GRID_MAX_ITERATIONS: usize = 200;
+
+/// Solve (H + shift·I)·p = −g by PCG with the multigrid-in-time preconditioner `tg`,
+/// after setting it up for this matrix. Away from the optimum (gᵀM⁻¹g above
+/// `tight_below`) an inexact Newton step: rᵀM⁻¹r ≤ `CG_TOL`²·gᵀM⁻¹g, as [`newton_cg`].
+/// Near it, the true residual to [`TIME_GRID_RTOL`] and rᵀM⁻¹r ≤ `tight` both, and
+/// `Ok((k, true))`: the stop tests may read the step. `Err(k)` if a spatial block or H
+/// itself is not positive definite (or PCG does not converge): the caller raises μ.
+#[allow(clippy::too_many_arguments)]
+fn time_grid_step(
+    tg: &mut TimeGrid,
+    pattern: &HessianPattern,
+    values: &[f64],
+    shift: f64,
+    g: &[f64],
+    p: &mut [f64],
+    w: &mut timegrid::CgWork,
+    b: &mut [f64],
+    (tight_below, tight): (f64, f64),
+) -> Result<(usize, bool), usize> {
+    if !tg.setup(&pattern.col_ptr, values, shift) {
+        return Err(0);
+    }
+    for (bi, gi) in b.iter_mut().zip(g) {
+        *bi = -gi;
+    }
+    let done = |rz0: f64, rz: f64, rel: f64| {
+        if rz0 <= tight_below {
+            rel <= TIME_GRID_RTOL && rz <= tight
+        } else {
+            rz <= CG_TOL * CG_TOL * rz0
+        }
+    };
+    let (cp, ri) = (&pattern.col_ptr, &pattern.row_idx);
+    match timegrid::pcg(cp, ri, values, shift, tg, b, p, &done, TIME_GRID_MAX_ITERATIONS, w) {
+        Ok(out) => Ok((out.iterations, out.rz0 <= tight_below)),
+        Err((_, k)) => Err(k),
+    }
+}
+
+/// How a level solves its Newton systems.
+enum Inner<'p> {
+    /// The space-time sparse Cholesky factor (and CG preconditioned by the last one).
+    Direct(Factor<'p>),
+    /// PCG with multigrid in time; `b` holds the right-hand side.
+    TimeGrid(Box<TimeGrid>, timegrid::CgWork, Vec<f64>),
+}
+
 /// Smallest non-zero damping, relative to the mean Hessian diagonal.
 const MU_MIN: f64 = 1e-6;
 
@@ -278,7 +343,15 @@ pub fn minimize(
         return Some(LevelOutcome { iterations: 0, energy: e, gradient_norm: 0.0, stop: StopReason::NoUnknowns });
     }
     let nnz = pattern.row_idx.len();
-    let mut factor = Factor::new(pattern, obj.fm.per_frame)?;
+    let symbolic = analysis(pattern, obj.fm.per_frame)?;
+    let flops = ordering::cholesky_flops(&symbolic);
+    let time_grid = (flops >= TIME_GRID_FLOPS_PER_UNKNOWN * n as f64)
+        .then(|| TimeGrid::new(n, obj.fm.per_frame, &pattern.col_ptr, &pattern.row_idx))
+        .flatten();
+    let mut inner = match time_grid {
+        Some(tg) => Inner::TimeGrid(Box::new(tg), timegrid::CgWork::new(n), vec![0.0; n]),
+        None => Inner::Direct(Factor::new(pattern, symbolic)?),
+    };
     let mut g = vec![0.0; n];
     let mut values = vec![0.0; nnz];
     let mut shifted = vec![0.0; nnz];
@@ -303,8 +376,17 @@ pub fn minimize(
         if gn <= obj.zero_gradient {
             // Stationary at the problem's scale: a minimum if H is positive definite.
             stats.factorizations += 1;
-            p.copy_from_slice(&g);
-            let stop = if factor.solve(&values, &mut p) { StopReason::Converged } else { StopReason::Stationary };
+            let definite = match &mut inner {
+                Inner::Direct(factor) => {
+                    p.copy_from_slice(&g);
+                    factor.solve(&values, &mut p)
+                }
+                Inner::TimeGrid(tg, w, b) => {
+                    time_grid_step(tg, pattern, &values, 0.0, &g, &mut p, w, b, (f64::INFINITY, f64::INFINITY))
+                        .is_ok()
+                }
+            };
+            let stop = if definite { StopReason::Converged } else { StopReason::Stationary };
             return Some(LevelOutcome { iterations: it, energy: e, gradient_norm: gn, stop });
         }
         let scale = (0..n).map(|c| values[pattern.col_ptr[c] as usize].abs()).sum::<f64>() / n as f64;
@@ -312,14 +394,27 @@ pub fn minimize(
         let mut accepted = false;
         // With the model trusted (μ = 0), first try conjugate gradients preconditioned by
         // the last factorisation; a failure costs at most half a factorisation's work.
-        let mut try_cg = mu_reg == 0.0 && factor.valid && factor_undamped;
+        let mut try_cg = mu_reg == 0.0 && factor_undamped && matches!(&inner, Inner::Direct(f) if f.valid);
         // Below √rtol·U the stop after a full step may apply: solve to 1 % of rtol·U.
         let tight = (s.rtol.sqrt() * e.abs(), 1e-2 * (s.rtol * e.abs()).max(s.atol));
         for _attempt in 0..40 {
             let by_cg = std::mem::take(&mut try_cg);
             let exact;
-            if by_cg {
-                match newton_cg(&mut factor, pattern, &values, &g, &mut p, &mut cg_work, tight) {
+            if let Inner::TimeGrid(tg, w, b) = &mut inner {
+                stats.factorizations += 1;
+                match time_grid_step(tg, pattern, &values, mu_reg * scale, &g, &mut p, w, b, tight) {
+                    Ok((k, step_exact)) => {
+                        stats.cg_iterations += k;
+                        exact = step_exact;
+                    }
+                    Err(k) => {
+                        stats.cg_iterations += k;
+                        mu_reg = (mu_reg * 10.0).max(MU_MIN);
+                        continue;
+                    }
+                }
+            } else if let (true, Inner::Direct(factor)) = (by_cg, &mut inner) {
+                match newton_cg(factor, pattern, &values, &g, &mut p, &mut cg_work, tight) {
                     Ok((k, cg_exact)) => {
                         stats.cg_iterations += k;
                         exact = cg_exact;
@@ -341,6 +436,7 @@ pub fn minimize(
                     p[i] = -g[i];
                 }
                 exact = true;
+                let Inner::Direct(factor) = &mut inner else { unreachable!("the time grid is handled above") };
                 if !factor.solve(&shifted, &mut p) {
                     mu_reg = (mu_reg * 10.0).max(MU_MIN);
                     continue;

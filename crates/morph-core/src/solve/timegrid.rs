@@ -560,9 +560,22 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
+/// What a [`pcg`] solve reached.
+#[derive(Clone, Copy, Debug)]
+pub struct CgOutcome {
+    pub iterations: usize,
+    /// bᵀM⁻¹b, the preconditioned norm² of the right-hand side (≈ bᵀH⁻¹b when M ≈ H).
+    pub rz0: f64,
+    /// rᵀM⁻¹r at the last preconditioner application.
+    pub rz: f64,
+    /// ‖b − (H + shift·I)x‖ / ‖b‖, the true residual.
+    pub relative_residual: f64,
+}
+
 /// Solve (H + shift·I) x = b by conjugate gradients preconditioned with `tg` (set up for
-/// the same matrix) from x = 0, until ‖b − (H + shift·I)x‖ ≤ `rtol`·‖b‖ (the true residual,
-/// checked once the recurrence's residual passes). Returns the iterations.
+/// the same matrix) from x = 0, until `done(rz0, rz, ‖r‖/‖b‖)` holds (rz = rᵀM⁻¹r, rz0
+/// its first value): checked on the recurrence's residual, then confirmed on the true
+/// residual b − (H + shift·I)x (the recurrence drifts in round-off).
 #[allow(clippy::too_many_arguments)]
 pub fn pcg(
     col_ptr: &[u32],
@@ -572,48 +585,45 @@ pub fn pcg(
     tg: &mut TimeGrid,
     b: &[f64],
     x: &mut [f64],
-    rtol: f64,
+    done: &dyn Fn(f64, f64, f64) -> bool,
     max_iterations: usize,
     w: &mut CgWork,
-) -> Result<usize, CgFailure> {
+) -> Result<CgOutcome, (CgFailure, usize)> {
     let bn = dot(b, b).sqrt();
     x.iter_mut().for_each(|v| *v = 0.0);
     if bn == 0.0 {
-        return Ok(0);
+        return Ok(CgOutcome { iterations: 0, rz0: 0.0, rz: 0.0, relative_residual: 0.0 });
     }
-    let tol = rtol * bn;
     w.r.copy_from_slice(b);
     tg.apply(&w.r, &mut w.z);
     let mut rz = dot(&w.r, &w.z);
     if rz.is_nan() || rz <= 0.0 {
-        return Err(CgFailure::Preconditioner);
+        return Err((CgFailure::Preconditioner, 0));
     }
+    let rz0 = rz;
     w.p.copy_from_slice(&w.z);
     for it in 1..=max_iterations {
         sym_matvec(col_ptr, row_idx, values, shift, &w.p, &mut w.q);
         let pq = dot(&w.p, &w.q);
         if pq.is_nan() || pq <= 0.0 {
-            return Err(CgFailure::NegativeCurvature);
+            return Err((CgFailure::NegativeCurvature, it));
         }
         let alpha = rz / pq;
         for i in 0..x.len() {
             x[i] += alpha * w.p[i];
             w.r[i] -= alpha * w.q[i];
         }
-        if dot(&w.r, &w.r).sqrt() <= tol {
-            // Confirm with the true residual (the recurrence drifts in round-off).
-            sym_matvec(col_ptr, row_idx, values, shift, x, &mut w.q);
-            for i in 0..x.len() {
-                w.r[i] = b[i] - w.q[i];
-            }
-            if dot(&w.r, &w.r).sqrt() <= tol {
-                return Ok(it);
-            }
-        }
         tg.apply(&w.r, &mut w.z);
         let rz_new = dot(&w.r, &w.z);
-        if rz_new.is_nan() || rz_new <= 0.0 {
-            return Err(CgFailure::Preconditioner);
+        if rz_new.is_nan() || rz_new < 0.0 {
+            return Err((CgFailure::Preconditioner, it));
+        }
+        if done(rz0, rz_new, dot(&w.r, &w.r).sqrt() / bn) {
+            sym_matvec(col_ptr, row_idx, values, shift, x, &mut w.q);
+            let true_r = b.iter().zip(&w.q).map(|(bi, qi)| (bi - qi) * (bi - qi)).sum::<f64>().sqrt() / bn;
+            if done(rz0, rz_new, true_r) {
+                return Ok(CgOutcome { iterations: it, rz0, rz: rz_new, relative_residual: true_r });
+            }
         }
         let beta = rz_new / rz;
         rz = rz_new;
@@ -621,7 +631,7 @@ pub fn pcg(
             w.p[i] = w.z[i] + beta * w.p[i];
         }
     }
-    Err(CgFailure::MaxIterations)
+    Err((CgFailure::MaxIterations, max_iterations))
 }
 
 #[cfg(test)]
@@ -712,7 +722,8 @@ mod tests {
             assert!(tg.setup(&cp, &v, 0.0));
             let b: Vec<f64> = (0..n).map(|i| ((i * 7919) % 13) as f64 - 6.0).collect();
             let mut x = vec![0.0; n];
-            let its = pcg(&cp, &ri, &v, 0.0, &mut tg, &b, &mut x, 1e-10, 200, &mut CgWork::new(n)).unwrap();
+            let done = |_: f64, _: f64, rel: f64| rel <= 1e-10;
+            let its = pcg(&cp, &ri, &v, 0.0, &mut tg, &b, &mut x, &done, 200, &mut CgWork::new(n)).unwrap().iterations;
             let mut y = vec![0.0; n];
             sym_matvec(&cp, &ri, &v, 0.0, &x, &mut y);
             let err: f64 = y.iter().zip(&b).map(|(a, b)| (a - b) * (a - b)).sum::<f64>().sqrt();
