@@ -1,6 +1,7 @@
 //! The optimum of every reference case matches the independent solver's energies.
 #![cfg(not(target_arch = "wasm32"))]
 
+use morph_core::solve::newton::NewtonSettings;
 use morph_core::solve::{solve, SolveOptions};
 use morph_core::Problem;
 
@@ -26,8 +27,12 @@ fn reference(name: &str) -> Vec<(usize, f64)> {
 }
 
 fn check(name: &str) {
+    check_with(name, &SolveOptions::default());
+}
+
+fn check_with(name: &str, opts: &SolveOptions) -> morph_core::solve::Solution {
     let p = load(name);
-    let sol = solve(&p, &SolveOptions::default(), &mut |_| true).unwrap();
+    let sol = solve(&p, opts, &mut |_| true).unwrap();
     let refs = reference(name);
     for (lvl, (steps, e_ref)) in sol.report.levels.iter().zip(&refs) {
         assert_eq!(lvl.steps, *steps);
@@ -41,6 +46,7 @@ fn check(name: &str) {
     assert!(sol.report.converged);
     let rel = (sol.energy - refs.last().unwrap().1).abs() / refs.last().unwrap().1;
     assert!(rel < 1e-8);
+    sol
 }
 
 #[test]
@@ -76,4 +82,22 @@ fn newton_reuses_factorisations() {
     assert!(cg > 0, "no conjugate-gradient step");
     assert!(factorizations < iterations, "{factorizations} factorisations for {iterations} iterations");
     assert!(sol.report.converged);
+}
+
+/// Every level of every reference case solved by PCG with multigrid in time (forced: on
+/// these small meshes the direct factor is chosen) meets the reference energies, and the
+/// solves differ from the direct ones in their work counts (the time grid did run).
+#[test]
+fn time_grid_meets_reference() {
+    for name in ["bar-arch", "bar-rot90", "gymnast-ab", "gymnast-abc"] {
+        let newton = NewtonSettings { time_grid_flops_per_unknown: 0.0, ..Default::default() };
+        let tg = check_with(name, &SolveOptions { newton, ..Default::default() });
+        let newton = NewtonSettings { time_grid_flops_per_unknown: f64::INFINITY, ..Default::default() };
+        let direct = check_with(name, &SolveOptions { newton, ..Default::default() });
+        let work = |s: &morph_core::solve::Solution| {
+            s.report.levels.iter().map(|l| (l.iterations, l.factorizations, l.cg_iterations)).collect::<Vec<_>>()
+        };
+        eprintln!("{name}: time grid {:?}, direct {:?}", work(&tg), work(&direct));
+        assert_ne!(work(&tg), work(&direct), "{name}: the time grid was not used");
+    }
 }

@@ -307,9 +307,11 @@ const MU_MIN: f64 = 1e-6;
 /// Work counted over one level.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct NewtonStats {
-    /// Numeric factorisations, failed ones (H + μI not positive definite) included.
+    /// Numeric factorisations, failed ones (H + μI not positive definite) included; on a
+    /// multigrid-in-time level, its setups (each factors every frame's spatial block).
     pub factorizations: usize,
-    /// Conjugate-gradient iterations (each: two triangular solves and one product with H).
+    /// Conjugate-gradient iterations (each: two triangular solves and one product with H;
+    /// on a multigrid-in-time level, one V-cycle and one product with H).
     pub cg_iterations: usize,
 }
 
@@ -319,11 +321,19 @@ pub struct NewtonSettings {
     pub max_iterations: usize,
     pub rtol: f64,
     pub atol: f64,
+    /// Levels whose factorisation needs at least this many flops per unknown solve by
+    /// multigrid-in-time PCG ([`TIME_GRID_FLOPS_PER_UNKNOWN`]; 0: every level, ∞: none).
+    pub time_grid_flops_per_unknown: f64,
 }
 
 impl Default for NewtonSettings {
     fn default() -> Self {
-        NewtonSettings { max_iterations: 200, rtol: 1e-13, atol: 1e-300 }
+        NewtonSettings {
+            max_iterations: 200,
+            rtol: 1e-13,
+            atol: 1e-300,
+            time_grid_flops_per_unknown: TIME_GRID_FLOPS_PER_UNKNOWN,
+        }
     }
 }
 
@@ -345,7 +355,7 @@ pub fn minimize(
     let nnz = pattern.row_idx.len();
     let symbolic = analysis(pattern, obj.fm.per_frame)?;
     let flops = ordering::cholesky_flops(&symbolic);
-    let time_grid = (flops >= TIME_GRID_FLOPS_PER_UNKNOWN * n as f64)
+    let time_grid = (flops >= s.time_grid_flops_per_unknown * n as f64)
         .then(|| TimeGrid::new(n, obj.fm.per_frame, &pattern.col_ptr, &pattern.row_idx))
         .flatten();
     let mut inner = match time_grid {
@@ -382,8 +392,7 @@ pub fn minimize(
                     factor.solve(&values, &mut p)
                 }
                 Inner::TimeGrid(tg, w, b) => {
-                    time_grid_step(tg, pattern, &values, 0.0, &g, &mut p, w, b, (f64::INFINITY, f64::INFINITY))
-                        .is_ok()
+                    time_grid_step(tg, pattern, &values, 0.0, &g, &mut p, w, b, (f64::INFINITY, f64::INFINITY)).is_ok()
                 }
             };
             let stop = if definite { StopReason::Converged } else { StopReason::Stationary };
