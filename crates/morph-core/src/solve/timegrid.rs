@@ -114,10 +114,10 @@ impl BlockPattern {
 
 /// y −= C x (`c` in the full block pattern).
 fn sub_block(bp: &BlockPattern, c: &[f64], x: &[f64], y: &mut [f64]) {
-    for r in 0..bp.pf {
-        let xr = x[r];
-        for k in bp.adj_ptr[r] as usize..bp.adj_ptr[r + 1] as usize {
-            y[bp.adj_rows[k] as usize] -= c[k] * xr;
+    for (r, &xr) in x.iter().enumerate().take(bp.pf) {
+        let (a, b) = (bp.adj_ptr[r] as usize, bp.adj_ptr[r + 1] as usize);
+        for (&i, &v) in bp.adj_rows[a..b].iter().zip(&c[a..b]) {
+            y[i as usize] -= v * xr;
         }
     }
 }
@@ -453,11 +453,11 @@ fn sub_sym(bp: &BlockPattern, d: &[f64], x: &[f64], y: &mut [f64]) {
         let (a, b) = (bp.lower_ptr[r] as usize, bp.lower_ptr[r + 1] as usize);
         let xr = x[r];
         let mut acc = 0.0;
-        for k in a..b {
-            let i = bp.lower_rows[k] as usize;
-            y[i] -= d[k] * xr;
+        for (&i, &v) in bp.lower_rows[a..b].iter().zip(&d[a..b]) {
+            let i = i as usize;
+            y[i] -= v * xr;
             if i != r {
-                acc += d[k] * x[i];
+                acc += v * x[i];
             }
         }
         y[r] -= acc;
@@ -609,9 +609,9 @@ pub fn pcg(
             return Err((CgFailure::NegativeCurvature, it));
         }
         let alpha = rz / pq;
-        for i in 0..x.len() {
-            x[i] += alpha * w.p[i];
-            w.r[i] -= alpha * w.q[i];
+        for ((xi, ri), (pi, qi)) in x.iter_mut().zip(w.r.iter_mut()).zip(w.p.iter().zip(&w.q)) {
+            *xi += alpha * pi;
+            *ri -= alpha * qi;
         }
         tg.apply(&w.r, &mut w.z);
         let rz_new = dot(&w.r, &w.z);
@@ -646,9 +646,7 @@ mod tests {
         let mut next = vec![false; n_slots];
         let mut s0 = 0;
         for &m in chains {
-            for s in s0..s0 + m - 1 {
-                next[s] = true;
-            }
+            next[s0..s0 + m - 1].iter_mut().for_each(|v| *v = true);
             s0 += m;
         }
         let (mut col_ptr, mut rows, mut vals) = (vec![0u32], Vec::new(), Vec::new());
