@@ -2,12 +2,14 @@
 //!
 //! ```text
 //! morph solve PROBLEM.json [--method newton|lbfgs|gradient] [--init linear|arap] [--steps N]
-//!             [--energy paper|symmetric] [--start PATH.json] [-o PATH.json] [--quiet]
+//!             [--energy paper|symmetric] [--start PATH.json] [--threads N] [-o PATH.json] [--quiet]
 //! morph linear PROBLEM.json [--steps N] [--energy paper|symmetric] [-o PATH.json]
 //! morph arap PROBLEM.json [--steps N] [--energy paper|symmetric] [-o PATH.json]
 //! ```
 //! The path file goes to stdout unless `-o` is given; per-level progress goes to stderr.
 //! Exit code 0 on success, 1 on a bad problem or failed solve, 2 on bad usage.
+//! `--threads N` (N > 1, or 0 for every core) needs a build with the `threads` feature
+//! (`cargo build --release --features threads`); the default is one thread.
 
 use morph_core::metrics;
 use morph_core::output::{parse_path_json, path_json};
@@ -17,7 +19,7 @@ use morph_core::Problem;
 use std::process::ExitCode;
 
 const USAGE: &str = "usage: morph solve|linear|arap PROBLEM.json [--method newton|lbfgs|gradient] \
-[--init linear|arap] [--steps N] [--energy paper|symmetric] [--start PATH.json] [-o PATH.json] [--quiet]";
+[--init linear|arap] [--steps N] [--energy paper|symmetric] [--start PATH.json] [--threads N] [-o PATH.json] [--quiet]";
 
 /// Largest `--start` path file read (a path at the problem limits, written with
 /// shortest round-trip floats, fits).
@@ -54,6 +56,16 @@ fn parse_args(mut it: impl Iterator<Item = String>) -> Result<Args, String> {
             }
             "--energy" => opts.energy = Some(value("--energy")?.parse().map_err(|e| format!("{e}"))?),
             "--start" if command == "solve" => start = Some(value("--start")?),
+            "--threads" if command == "solve" => {
+                let v = value("--threads")?;
+                let n: usize = v.parse().map_err(|_| format!("--threads: '{v}' is not a whole number"))?;
+                if n != 1 && !morph_core::solve::newton::THREADS_AVAILABLE {
+                    return Err("--threads: this morph was built without the `threads` feature \
+                        (cargo build --release --features threads)"
+                        .into());
+                }
+                opts.newton.threads = n;
+            }
             "-o" | "--output" => output = Some(value("-o")?),
             "--quiet" | "-q" => quiet = true,
             "-h" | "--help" => return Err(String::new()),

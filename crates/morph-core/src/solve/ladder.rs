@@ -41,7 +41,8 @@ pub struct SolveOptions {
     pub newton: NewtonSettings,
     pub first_order: FirstOrderSettings,
     /// A start path with all frames at the final step count (a warm start); its key
-    /// frames and pinned nodes are reset to the problem's. Overrides `init`.
+    /// frames and pinned nodes are set to the problem's, a moved key's change blended
+    /// into its segments. Overrides `init`.
     pub start: Option<Path>,
     /// The step energy; `None` uses the problem's.
     pub energy: Option<StepEnergy>,

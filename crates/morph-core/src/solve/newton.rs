@@ -39,6 +39,7 @@ struct Factor<'p> {
     mem: MemBuffer,
     /// `l_values` hold the last successful factorisation (a failed one overwrites them).
     valid: bool,
+    par: Par,
 }
 
 /// The last symbolic analysis and the pattern it is of. Re-solves of one problem at one
@@ -78,16 +79,16 @@ fn analysis(pattern: &HessianPattern, per_frame: usize) -> Option<Rc<SymbolicCho
 }
 
 impl<'p> Factor<'p> {
-    fn new(pattern: &'p HessianPattern, per_frame: usize) -> Option<Self> {
+    fn new(pattern: &'p HessianPattern, per_frame: usize, par: Par) -> Option<Self> {
         let n = pattern.n;
         let sym = SymbolicSparseColMatRef::new_checked(n, n, &pattern.col_ptr, None, &pattern.row_idx);
         let symbolic = analysis(pattern, per_frame)?;
         let req = StackReq::or(
-            symbolic.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default()),
-            symbolic.solve_in_place_scratch::<f64>(1, Par::Seq),
+            symbolic.factorize_numeric_llt_scratch::<f64>(par, Default::default()),
+            symbolic.solve_in_place_scratch::<f64>(1, par),
         );
         let mem = MemBuffer::try_new(req).ok()?;
-        Some(Factor { pattern: sym, l_values: vec![0.0; symbolic.len_val()], symbolic, mem, valid: false })
+        Some(Factor { pattern: sym, l_values: vec![0.0; symbolic.len_val()], symbolic, mem, valid: false, par })
     }
 
     /// Solve with the last successful factorisation in place (M⁻¹·rhs, a preconditioner).
@@ -96,7 +97,7 @@ impl<'p> Factor<'p> {
         LltRef::new(&self.symbolic, &self.l_values).solve_in_place_with_conj(
             Conj::No,
             MatMut::from_column_major_slice_mut(rhs, n, 1),
-            Par::Seq,
+            self.par,
             MemStack::new(&mut self.mem),
         );
     }
@@ -111,7 +112,7 @@ impl<'p> Factor<'p> {
             mat,
             Side::Lower,
             Default::default(),
-            Par::Seq,
+            self.par,
             stack,
             Default::default(),
         ) {
@@ -121,7 +122,7 @@ impl<'p> Factor<'p> {
                 llt.solve_in_place_with_conj(
                     Conj::No,
                     MatMut::from_column_major_slice_mut(rhs, n, 1),
-                    Par::Seq,
+                    self.par,
                     MemStack::new(&mut self.mem),
                 );
                 true
@@ -254,12 +255,28 @@ pub struct NewtonSettings {
     pub max_iterations: usize,
     pub rtol: f64,
     pub atol: f64,
+    /// Threads for the factorisations and solves (faer over rayon): 1 is single-threaded
+    /// (the default, and the only choice without the crate's `threads` feature), 0 all cores.
+    pub threads: usize,
 }
 
 impl Default for NewtonSettings {
     fn default() -> Self {
-        NewtonSettings { max_iterations: 200, rtol: 1e-13, atol: 1e-300 }
+        NewtonSettings { max_iterations: 200, rtol: 1e-13, atol: 1e-300, threads: 1 }
     }
+}
+
+/// Whether this build can factor on several threads (the `threads` feature).
+pub const THREADS_AVAILABLE: bool = cfg!(feature = "threads");
+
+/// faer's parallelism for `threads` (see [`NewtonSettings::threads`]).
+fn parallelism(threads: usize) -> Par {
+    #[cfg(feature = "threads")]
+    if threads != 1 {
+        return Par::rayon(threads);
+    }
+    let _ = threads;
+    Par::Seq
 }
 
 /// Minimise `obj` from its current coordinates. `on_iter` sees every iteration and may
@@ -278,7 +295,7 @@ pub fn minimize(
         return Some(LevelOutcome { iterations: 0, energy: e, gradient_norm: 0.0, stop: StopReason::NoUnknowns });
     }
     let nnz = pattern.row_idx.len();
-    let mut factor = Factor::new(pattern, obj.fm.per_frame)?;
+    let mut factor = Factor::new(pattern, obj.fm.per_frame, parallelism(s.threads))?;
     let mut g = vec![0.0; n];
     let mut values = vec![0.0; nnz];
     let mut shifted = vec![0.0; nnz];
