@@ -56,25 +56,34 @@ thread_local! {
     static LAST_ANALYSIS: RefCell<Option<LastAnalysis>> = const { RefCell::new(None) };
 }
 
+/// Patterns up to this many stored entries are kept for [`analysis`] (4 MB of row indices;
+/// an editor mesh at a drag's 16 steps is far below, a large ladder level is not kept).
+const LAST_ANALYSIS_MAX_ENTRIES: usize = 1 << 20;
+
 /// The analysis of `pattern`: the last one if it was of the same pattern, else a new one
-/// (which then becomes the last).
+/// (which then becomes the last, if its pattern is small enough to keep a copy of).
 fn analysis(pattern: &HessianPattern, per_frame: usize) -> Option<Rc<SymbolicCholesky<u32>>> {
     let same =
         |l: &LastAnalysis| l.per_frame == per_frame && l.col_ptr == pattern.col_ptr && l.row_idx == pattern.row_idx;
-    if let Some(hit) = LAST_ANALYSIS.with(|c| c.borrow().as_ref().filter(|l| same(l)).map(|l| l.symbolic.clone())) {
-        return Some(hit);
+    let last = LAST_ANALYSIS.with(|c| c.borrow_mut().take());
+    if let Some(hit) = last.filter(|l| same(l)) {
+        let symbolic = hit.symbolic.clone();
+        LAST_ANALYSIS.with(|c| *c.borrow_mut() = Some(hit));
+        return Some(symbolic);
     }
     let n = pattern.n;
     let sym = SymbolicSparseColMatRef::new_checked(n, n, &pattern.col_ptr, None, &pattern.row_idx);
     let symbolic = Rc::new(ordering::analyse(sym, per_frame)?.symbolic);
-    LAST_ANALYSIS.with(|c| {
-        *c.borrow_mut() = Some(LastAnalysis {
-            per_frame,
-            col_ptr: pattern.col_ptr.clone(),
-            row_idx: pattern.row_idx.clone(),
-            symbolic: symbolic.clone(),
-        })
-    });
+    if pattern.row_idx.len() <= LAST_ANALYSIS_MAX_ENTRIES {
+        LAST_ANALYSIS.with(|c| {
+            *c.borrow_mut() = Some(LastAnalysis {
+                per_frame,
+                col_ptr: pattern.col_ptr.clone(),
+                row_idx: pattern.row_idx.clone(),
+                symbolic: symbolic.clone(),
+            })
+        });
+    }
     Some(symbolic)
 }
 
