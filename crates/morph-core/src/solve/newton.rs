@@ -49,6 +49,7 @@ struct Factor<'p> {
     mem: MemBuffer,
     /// `l_values` hold the last successful factorisation (a failed one overwrites them).
     valid: bool,
+    par: Par,
 }
 
 /// The last symbolic analysis and the pattern it is of. Re-solves of one problem at one
@@ -65,38 +66,47 @@ thread_local! {
     static LAST_ANALYSIS: RefCell<Option<LastAnalysis>> = const { RefCell::new(None) };
 }
 
+/// Patterns up to this many stored entries are kept for [`analysis`] (4 MB of row indices;
+/// an editor mesh at a drag's 16 steps is far below, a large ladder level is not kept).
+const LAST_ANALYSIS_MAX_ENTRIES: usize = 1 << 20;
+
 /// The analysis of `pattern`: the last one if it was of the same pattern, else a new one
-/// (which then becomes the last).
+/// (which then becomes the last, if its pattern is small enough to keep a copy of).
 fn analysis(pattern: &HessianPattern, per_frame: usize) -> Option<Rc<SymbolicCholesky<u32>>> {
     let same =
         |l: &LastAnalysis| l.per_frame == per_frame && l.col_ptr == pattern.col_ptr && l.row_idx == pattern.row_idx;
-    if let Some(hit) = LAST_ANALYSIS.with(|c| c.borrow().as_ref().filter(|l| same(l)).map(|l| l.symbolic.clone())) {
-        return Some(hit);
+    let last = LAST_ANALYSIS.with(|c| c.borrow_mut().take());
+    if let Some(hit) = last.filter(|l| same(l)) {
+        let symbolic = hit.symbolic.clone();
+        LAST_ANALYSIS.with(|c| *c.borrow_mut() = Some(hit));
+        return Some(symbolic);
     }
     let n = pattern.n;
     let sym = SymbolicSparseColMatRef::new_checked(n, n, &pattern.col_ptr, None, &pattern.row_idx);
     let symbolic = Rc::new(ordering::analyse(sym, per_frame)?.symbolic);
-    LAST_ANALYSIS.with(|c| {
-        *c.borrow_mut() = Some(LastAnalysis {
-            per_frame,
-            col_ptr: pattern.col_ptr.clone(),
-            row_idx: pattern.row_idx.clone(),
-            symbolic: symbolic.clone(),
-        })
-    });
+    if pattern.row_idx.len() <= LAST_ANALYSIS_MAX_ENTRIES {
+        LAST_ANALYSIS.with(|c| {
+            *c.borrow_mut() = Some(LastAnalysis {
+                per_frame,
+                col_ptr: pattern.col_ptr.clone(),
+                row_idx: pattern.row_idx.clone(),
+                symbolic: symbolic.clone(),
+            })
+        });
+    }
     Some(symbolic)
 }
 
 impl<'p> Factor<'p> {
-    fn new(pattern: &'p HessianPattern, symbolic: Rc<SymbolicCholesky<u32>>) -> Option<Self> {
+    fn new(pattern: &'p HessianPattern, symbolic: Rc<SymbolicCholesky<u32>>, par: Par) -> Option<Self> {
         let n = pattern.n;
         let sym = SymbolicSparseColMatRef::new_checked(n, n, &pattern.col_ptr, None, &pattern.row_idx);
         let req = StackReq::or(
-            symbolic.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default()),
-            symbolic.solve_in_place_scratch::<f64>(1, Par::Seq),
+            symbolic.factorize_numeric_llt_scratch::<f64>(par, Default::default()),
+            symbolic.solve_in_place_scratch::<f64>(1, par),
         );
         let mem = MemBuffer::try_new(req).ok()?;
-        Some(Factor { pattern: sym, l_values: vec![0.0; symbolic.len_val()], symbolic, mem, valid: false })
+        Some(Factor { pattern: sym, l_values: vec![0.0; symbolic.len_val()], symbolic, mem, valid: false, par })
     }
 
     /// Solve with the last successful factorisation in place (M⁻¹·rhs, a preconditioner).
@@ -105,7 +115,7 @@ impl<'p> Factor<'p> {
         LltRef::new(&self.symbolic, &self.l_values).solve_in_place_with_conj(
             Conj::No,
             MatMut::from_column_major_slice_mut(rhs, n, 1),
-            Par::Seq,
+            self.par,
             MemStack::new(&mut self.mem),
         );
     }
@@ -120,7 +130,7 @@ impl<'p> Factor<'p> {
             mat,
             Side::Lower,
             Default::default(),
-            Par::Seq,
+            self.par,
             stack,
             Default::default(),
         ) {
@@ -130,7 +140,7 @@ impl<'p> Factor<'p> {
                 llt.solve_in_place_with_conj(
                     Conj::No,
                     MatMut::from_column_major_slice_mut(rhs, n, 1),
-                    Par::Seq,
+                    self.par,
                     MemStack::new(&mut self.mem),
                 );
                 true
@@ -333,6 +343,9 @@ pub struct NewtonSettings {
     /// Levels whose factorisation needs at least this many flops per unknown solve by
     /// multigrid-in-time PCG ([`TIME_GRID_FLOPS_PER_UNKNOWN`]; 0: every level, ∞: none).
     pub time_grid_flops_per_unknown: f64,
+    /// Threads for the factorisations and solves (faer over rayon): 1 is single-threaded
+    /// (the default, and the only choice without the crate's `threads` feature), 0 all cores.
+    pub threads: usize,
 }
 
 impl Default for NewtonSettings {
@@ -341,9 +354,23 @@ impl Default for NewtonSettings {
             max_iterations: 200,
             rtol: 1e-13,
             atol: 1e-300,
+            threads: 1,
             time_grid_flops_per_unknown: TIME_GRID_FLOPS_PER_UNKNOWN,
         }
     }
+}
+
+/// Whether this build can factor on several threads (the `threads` feature).
+pub const THREADS_AVAILABLE: bool = cfg!(feature = "threads");
+
+/// faer's parallelism for `threads` (see [`NewtonSettings::threads`]).
+fn parallelism(threads: usize) -> Par {
+    #[cfg(feature = "threads")]
+    if threads != 1 {
+        return Par::rayon(threads);
+    }
+    let _ = threads;
+    Par::Seq
 }
 
 /// Minimise `obj` from its current coordinates. `on_iter` sees every iteration and may
@@ -369,7 +396,7 @@ pub fn minimize(
         .flatten();
     let mut inner = match time_grid {
         Some(tg) => Inner::TimeGrid(Box::new(tg), timegrid::CgWork::new(n), vec![0.0; n]),
-        None => Inner::Direct(Factor::new(pattern, symbolic)?),
+        None => Inner::Direct(Factor::new(pattern, symbolic, parallelism(s.threads))?),
     };
     let mut g = vec![0.0; n];
     let mut values = vec![0.0; nnz];
