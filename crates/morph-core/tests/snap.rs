@@ -69,3 +69,24 @@ fn demos_do_not_snap() {
         assert!(!s.report.notes.iter().any(|n| n.contains("snaps")), "{name}: {:?}", s.report.notes);
     }
 }
+
+/// The twist solved with multigrid-in-time PCG on every level (forced: the direct factor is
+/// chosen for a mesh this small) reaches the direct solve's optimum under both energies.
+#[test]
+fn time_grid_solves_the_twist() {
+    use morph_core::solve::newton::NewtonSettings;
+    let p = load_case("scale/swirl16");
+    for energy in [StepEnergy::Paper, StepEnergy::Symmetric] {
+        let with = |time_grid: f64| {
+            let newton = NewtonSettings { time_grid_flops_per_unknown: time_grid, ..Default::default() };
+            let opts = SolveOptions { steps: Some(64), energy: Some(energy), newton, ..Default::default() };
+            solve(&p, &opts, &mut |_| true).unwrap()
+        };
+        let (tg, direct) = (with(0.0), with(f64::INFINITY));
+        assert!(tg.report.converged, "{energy:?}: {:?}", tg.report);
+        assert!(rel(tg.energy, direct.energy) < 1e-10, "{energy:?}: {} vs {}", tg.energy, direct.energy);
+        let work =
+            |s: &Solution| s.report.levels.iter().map(|l| (l.factorizations, l.cg_iterations)).collect::<Vec<_>>();
+        assert_ne!(work(&tg), work(&direct), "{energy:?}: the time grid was not used");
+    }
+}
