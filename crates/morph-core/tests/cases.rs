@@ -90,9 +90,9 @@ fn newton_reuses_factorisations() {
 #[test]
 fn time_grid_meets_reference() {
     for name in ["bar-arch", "bar-rot90", "gymnast-ab", "gymnast-abc"] {
-        let newton = NewtonSettings { time_grid_flops_per_unknown: 0.0, ..Default::default() };
+        let newton = NewtonSettings { time_grid_flops_ratio: 0.0, ..Default::default() };
         let tg = check_with(name, &SolveOptions { newton, ..Default::default() });
-        let newton = NewtonSettings { time_grid_flops_per_unknown: f64::INFINITY, ..Default::default() };
+        let newton = NewtonSettings { time_grid_flops_ratio: f64::INFINITY, ..Default::default() };
         let direct = check_with(name, &SolveOptions { newton, ..Default::default() });
         let work = |s: &morph_core::solve::Solution| {
             s.report.levels.iter().map(|l| (l.iterations, l.factorizations, l.cg_iterations)).collect::<Vec<_>>()

@@ -78,7 +78,7 @@ fn time_grid_solves_the_twist() {
     let p = load_case("scale/swirl16");
     for energy in [StepEnergy::Paper, StepEnergy::Symmetric] {
         let with = |time_grid: f64| {
-            let newton = NewtonSettings { time_grid_flops_per_unknown: time_grid, ..Default::default() };
+            let newton = NewtonSettings { time_grid_flops_ratio: time_grid, ..Default::default() };
             let opts = SolveOptions { steps: Some(64), energy: Some(energy), newton, ..Default::default() };
             solve(&p, &opts, &mut |_| true).unwrap()
         };

@@ -11,8 +11,8 @@
 //! meet non-positive curvature) the step is factored as before. The stop tests below read
 //! a CG step only when it was solved to 1 % of the test's own threshold (see
 //! [`newton_cg`]). Levels whose space-time factorisation would be expensive (at least
-//! [`NewtonSettings::time_grid_flops_per_unknown`] multiply-adds per unknown: large meshes
-//! at many steps) never factor the space-time matrix: each step is solved by conjugate
+//! [`NewtonSettings::time_grid_flops_ratio`] multiply-adds per frame and spatial block factor
+//! entry: large meshes at many steps) never factor the space-time matrix: each step is solved by conjugate
 //! gradients preconditioned with multigrid in time ([`timegrid`]: only every frame's
 //! spatial block is factored), damped by the same μ when a block or H is not positive
 //! definite, and read by the stop tests only when solved to a relative residual of 1e-6
@@ -255,16 +255,16 @@ fn newton_cg(
     Err(CG_MAX_ITERATIONS)
 }
 
-/// Factorisation multiply-adds per unknown ([`ordering::cholesky_flops`] of the chosen
-/// ordering ÷ unknowns) from which a level solves its Newton systems by conjugate
-/// gradients preconditioned with multigrid in time ([`timegrid`]) instead of the direct
-/// space-time factor. Measured at 64 steps (`examples/timegrid.rs`, docs/benchmarks.md):
-/// a PCG iteration costs ≈ 0.3–0.9 µs per unknown, and a solve to 1e-6 takes 15–22
-/// iterations, i.e. ≈ 7 µs per unknown with the setup, which a factorisation matches at
-/// ≈ 1.5e5 flops per unknown (bar224: 1.9e5, break-even; swirl256 3.3e5: 1.7× faster;
-/// the 1000-quad bar 1.4e6: 2.4× faster and 6× less memory). Below it (every reference
-/// case, and the lower ladder levels) the factor, reused as a preconditioner, wins.
-pub const TIME_GRID_FLOPS_PER_UNKNOWN: f64 = 1.0e5;
+/// The ratio of the space-time factorisation's multiply-adds ([`ordering::cholesky_flops`]
+/// of the chosen ordering) to the free frames × one frame's spatial block factor entries
+/// ([`timegrid::block_factor_entries`], what a V-cycle's block solves cost per frame) from
+/// which a level solves its Newton systems by multigrid-in-time PCG ([`timegrid`]) instead
+/// of the direct factor. Measured per level at 16–64 steps (docs/benchmarks.md): the time
+/// grid was faster from ≈ 5e3 (bar224 at 32 and 64 steps: 5.9e3, 8.6e3; swirl256 at 16–64:
+/// 4.8e3–1.25e4, 2.2–2.7×; the 1000-quad bar at 64: 4e4, 2.7×) and slower at ≤ 3.7e3 on the
+/// 3D shells (heads 2.8e3–2.9e3: 1.6–2.1× slower; vase 3.5e3–3.7e3: mixed), whose
+/// direct factor, reused as a CG preconditioner, is cheap next to their dense spatial blocks.
+pub const TIME_GRID_FLOPS_RATIO: f64 = 4.0e3;
 
 /// Relative true residual to which a multigrid-in-time PCG step is solved where the stop
 /// tests may read it (the decrement −gᵀp then agreed with the factored one to ≤ 4e-9
@@ -340,9 +340,10 @@ pub struct NewtonSettings {
     pub max_iterations: usize,
     pub rtol: f64,
     pub atol: f64,
-    /// Levels whose factorisation needs at least this many flops per unknown solve by
-    /// multigrid-in-time PCG ([`TIME_GRID_FLOPS_PER_UNKNOWN`]; 0: every level, ∞: none).
-    pub time_grid_flops_per_unknown: f64,
+    /// Levels whose factorisation needs at least this many multiply-adds per free frame and
+    /// spatial block factor entry solve by multigrid-in-time PCG ([`TIME_GRID_FLOPS_RATIO`];
+    /// 0: every level, ∞: none).
+    pub time_grid_flops_ratio: f64,
     /// Threads for the factorisations and solves (faer over rayon): 1 is single-threaded
     /// (the default, and the only choice without the crate's `threads` feature), 0 all cores.
     pub threads: usize,
@@ -355,7 +356,7 @@ impl Default for NewtonSettings {
             rtol: 1e-13,
             atol: 1e-300,
             threads: 1,
-            time_grid_flops_per_unknown: TIME_GRID_FLOPS_PER_UNKNOWN,
+            time_grid_flops_ratio: TIME_GRID_FLOPS_RATIO,
         }
     }
 }
@@ -391,9 +392,14 @@ pub fn minimize(
     let nnz = pattern.row_idx.len();
     let symbolic = analysis(pattern, obj.fm.per_frame)?;
     let flops = ordering::cholesky_flops(&symbolic);
-    let time_grid = (flops >= s.time_grid_flops_per_unknown * n as f64)
-        .then(|| TimeGrid::new(n, obj.fm.per_frame, &pattern.col_ptr, &pattern.row_idx))
-        .flatten();
+    let pf = obj.fm.per_frame;
+    let (cp, ri) = (&pattern.col_ptr, &pattern.row_idx);
+    let block_work = |entries: usize| (n / pf) as f64 * entries as f64;
+    let time_grid = (s.time_grid_flops_ratio == 0.0
+        || timegrid::block_factor_entries(pf, cp, ri)
+            .is_some_and(|e| flops >= s.time_grid_flops_ratio * block_work(e)))
+    .then(|| TimeGrid::new(n, pf, cp, ri))
+    .flatten();
     let mut inner = match time_grid {
         Some(tg) => Inner::TimeGrid(Box::new(tg), timegrid::CgWork::new(n), vec![0.0; n]),
         None => Inner::Direct(Factor::new(pattern, symbolic, parallelism(s.threads))?),

@@ -194,6 +194,17 @@ pub struct TimeGridInfo {
     pub block_factor_entries: usize,
 }
 
+/// Entries of the Cholesky factor of one frame's spatial block of the lower-triangle
+/// space-time pattern (as [`TimeGrid`] factors it): a V-cycle's cost is about the slots
+/// times this. `None` if the block's analysis fails.
+pub fn block_factor_entries(per_frame: usize, col_ptr: &[u32], row_idx: &[u32]) -> Option<usize> {
+    let bp = BlockPattern::new(per_frame, col_ptr, row_idx);
+    let sym = SymbolicSparseColMatRef::new_checked(per_frame, per_frame, &bp.lower_ptr, None, &bp.lower_rows);
+    factorize_symbolic_cholesky(sym, Side::Lower, SymmetricOrdering::Amd, CholeskySymbolicParams::default())
+        .ok()
+        .map(|s| s.len_val())
+}
+
 /// The multigrid-in-time preconditioner of a space-time Hessian pattern.
 pub struct TimeGrid {
     bp: BlockPattern,
