@@ -11,10 +11,10 @@
 //! meet non-positive curvature) the step is factored as before. The stop tests below read
 //! a CG step only when it was solved to 1 % of the test's own threshold (see
 //! [`newton_cg`]). Levels whose space-time factorisation would be expensive (at least
-//! [`NewtonSettings::time_grid_flops_ratio`] multiply-adds per frame and spatial block factor
-//! entry: large meshes at many steps) never factor the space-time matrix: each step is solved by conjugate
-//! gradients preconditioned with multigrid in time ([`timegrid`]: only every frame's
-//! spatial block is factored), damped by the same μ when a block or H is not positive
+//! [`NewtonSettings::time_grid_flops_ratio`] multiply-adds per frame and spatial block
+//! factor entry: large 2D meshes at many steps) never factor the space-time matrix: each
+//! step is solved by conjugate gradients preconditioned with multigrid in time
+//! ([`timegrid`]: only every frame's spatial block is factored, single-threaded), damped by the same μ when a block or H is not positive
 //! definite, and read by the stop tests only when solved to a relative residual of 1e-6
 //! and within 1 % of their threshold ([`time_grid_step`]). The preconditioner is set up
 //! afresh for every step: kept from the previous iterate (as the factor is) it cost more
@@ -401,7 +401,11 @@ pub fn minimize(
     .then(|| TimeGrid::new(n, pf, cp, ri))
     .flatten();
     let mut inner = match time_grid {
-        Some(tg) => Inner::TimeGrid(Box::new(tg), timegrid::CgWork::new(n), vec![0.0; n]),
+        Some(tg) => {
+            // The space-time analysis is not needed further: free it now.
+            drop(symbolic);
+            Inner::TimeGrid(Box::new(tg), timegrid::CgWork::new(n), vec![0.0; n])
+        }
         None => Inner::Direct(Factor::new(pattern, symbolic, parallelism(s.threads))?),
     };
     let mut g = vec![0.0; n];
