@@ -14,9 +14,10 @@ use faer::{Conj, MatMut, Par, Side};
 use morph_core::baseline::arap::arap_path;
 use morph_core::energy::{path_energy, FreeMap, Functional, HessianPattern};
 use morph_core::path::{fixed_coordinates, frame_count, linear_path};
+use morph_core::solve::cg::{pcg, CgWork};
 use morph_core::solve::objective::Objective;
 use morph_core::solve::ordering::{analyse, cholesky_flops};
-use morph_core::solve::timegrid::{pcg, CgWork, TimeGrid};
+use morph_core::solve::timegrid::TimeGrid;
 use morph_core::solve::{solve, SolveOptions};
 use morph_core::Problem;
 use std::time::Instant;
@@ -101,7 +102,8 @@ fn main() {
                     let t = Instant::now();
                     let done = |_: f64, _: f64, rel: f64| rel <= 1e-6;
                     let (cp, ri) = (&pat.col_ptr, &pat.row_idx);
-                    let r = pcg(cp, ri, &values, mu * scale, &mut tg, &b, &mut p_tg, &done, 500, &mut w);
+                    let mut m = |r: &[f64], z: &mut [f64]| tg.apply(r, z);
+                    let r = pcg(cp, ri, &values, mu * scale, &mut m, &b, &mut p_tg, &done, 500, &mut w);
                     solve_ms = ms(t);
                     if let Ok(k) = r {
                         its = k.iterations;

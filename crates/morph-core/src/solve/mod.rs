@@ -126,6 +126,7 @@ pub struct SolveReport {
 }
 
 pub mod budget;
+pub mod cg;
 pub mod gradient;
 pub mod ladder;
 pub mod lbfgs;

@@ -26,6 +26,7 @@
 //! the Hessian is singular and the decrement relative to U means nothing), or
 //! ‖∇U‖ ≤ its `zero_gradient` (stationary at the problem's scale).
 
+use super::cg;
 use super::objective::{backtrack, dot, norm, Objective};
 use super::ordering;
 use super::timegrid::{self, TimeGrid};
@@ -153,23 +154,6 @@ impl<'p> Factor<'p> {
     }
 }
 
-/// y = H·v for the symmetric matrix with lower-triangle CSC `values` (diagonal first in
-/// each column).
-fn sym_matvec(pattern: &HessianPattern, values: &[f64], v: &[f64], y: &mut [f64]) {
-    y.fill(0.0);
-    for c in 0..pattern.n {
-        let (a, b) = (pattern.col_ptr[c] as usize, pattern.col_ptr[c + 1] as usize);
-        let vc = v[c];
-        let mut acc = values[a] * vc;
-        for (&h, &r) in values[a + 1..b].iter().zip(&pattern.row_idx[a + 1..b]) {
-            let r = r as usize;
-            y[r] += h * vc;
-            acc += h * v[r];
-        }
-        y[c] += acc;
-    }
-}
-
 /// Relative residual (in the preconditioner's norm) at which a conjugate-gradient Newton
 /// step counts as solved away from the optimum (an inexact Newton step: the iteration
 /// counts of exact Newton were unchanged on the reference and scale cases).
@@ -181,78 +165,47 @@ const CG_TOL: f64 = 1e-2;
 /// a failed attempt costs at most about half a factorisation.
 const CG_MAX_ITERATIONS: usize = 6;
 
-/// Work buffers of [`newton_cg`].
-struct CgWork {
-    r: Vec<f64>,
-    z: Vec<f64>,
-    d: Vec<f64>,
-    hd: Vec<f64>,
-}
-
-/// Solve H·p = −g by conjugate gradients preconditioned with the last undamped
-/// factorisation M (of an earlier iterate's Hessian) within [`CG_MAX_ITERATIONS`], until
-/// the residual r has rᵀM⁻¹r ≤ `CG_TOL`²·gᵀM⁻¹g, or ≤ min(that, `tight`) once gᵀM⁻¹g is
-/// below `tight_below` (near the optimum, where the caller's stop tests may pass). `Err`
-/// if H shows a direction of non-positive curvature or the residual does not fall that
-/// far in time: then the caller factors H itself. Either way, the iterations it took.
+/// Solve H·p = −g by conjugate gradients ([`cg::pcg`]) preconditioned with the last
+/// undamped factorisation M (of an earlier iterate's Hessian) within
+/// [`CG_MAX_ITERATIONS`], until the residual r has rᵀM⁻¹r ≤ `CG_TOL`²·gᵀM⁻¹g, or ≤
+/// min(that, `tight`) once gᵀM⁻¹g is below `tight_below` (near the optimum, where the
+/// caller's stop tests may pass). `Err` if H shows a direction of non-positive curvature
+/// or the residual does not fall that far in time: then the caller factors H itself.
+/// Either way, the iterations it took.
 ///
 /// `Ok((k, exact))`: `exact` says the caller's stop tests may read this step. The
 /// decrement −gᵀp of CG is a lower bound of the exact gᵀH⁻¹g, short by ‖p − p*‖²_H =
 /// rᵀH⁻¹r; with M ≈ H that is ≈ rᵀM⁻¹r ≤ `tight`. M ≈ H along g is checked: −gᵀp within
 /// a factor 2 of gᵀM⁻¹g (a stale M stiffer than H, which would hide a decrement, fails it).
+#[allow(clippy::too_many_arguments)]
 fn newton_cg(
     factor: &mut Factor,
     pattern: &HessianPattern,
     values: &[f64],
     g: &[f64],
     p: &mut [f64],
-    w: &mut CgWork,
+    w: &mut cg::CgWork,
+    b: &mut [f64],
     (tight_below, tight): (f64, f64),
 ) -> Result<(usize, bool), usize> {
-    p.fill(0.0);
-    for (r, gi) in w.r.iter_mut().zip(g) {
-        *r = -gi;
+    for (bi, gi) in b.iter_mut().zip(g) {
+        *bi = -gi;
     }
-    w.z.copy_from_slice(&w.r);
-    factor.apply(&mut w.z);
-    let mut rz = dot(&w.r, &w.z);
-    if rz.is_nan() || rz <= 0.0 {
-        return Err(0);
-    }
-    let rz0 = rz;
-    let near = rz0 <= tight_below;
-    let stop = if near { (CG_TOL * CG_TOL * rz0).min(tight) } else { CG_TOL * CG_TOL * rz0 };
-    w.d.copy_from_slice(&w.z);
-    for k in 1..=CG_MAX_ITERATIONS {
-        sym_matvec(pattern, values, &w.d, &mut w.hd);
-        let curvature = dot(&w.d, &w.hd);
-        if curvature.is_nan() || curvature <= 0.0 {
-            return Err(k);
-        }
-        let alpha = rz / curvature;
-        for (pi, di) in p.iter_mut().zip(&w.d) {
-            *pi += alpha * di;
-        }
-        for (ri, hdi) in w.r.iter_mut().zip(&w.hd) {
-            *ri -= alpha * hdi;
-        }
-        w.z.copy_from_slice(&w.r);
-        factor.apply(&mut w.z);
-        let rz_new = dot(&w.r, &w.z);
-        if rz_new.is_nan() {
-            return Err(k);
-        }
-        if rz_new <= stop {
+    let done = |rz0: f64, rz: f64, _: f64| {
+        rz <= if rz0 <= tight_below { (CG_TOL * CG_TOL * rz0).min(tight) } else { CG_TOL * CG_TOL * rz0 }
+    };
+    let mut precond = |r: &[f64], z: &mut [f64]| {
+        z.copy_from_slice(r);
+        factor.apply(z);
+    };
+    let (cp, ri) = (&pattern.col_ptr, &pattern.row_idx);
+    match cg::pcg(cp, ri, values, 0.0, &mut precond, b, p, &done, CG_MAX_ITERATIONS, w) {
+        Ok(out) => {
             let decrement = -dot(g, p);
-            return Ok((k, near && decrement >= 0.5 * rz0 && decrement <= 2.0 * rz0));
+            Ok((out.iterations, out.rz0 <= tight_below && decrement >= 0.5 * out.rz0 && decrement <= 2.0 * out.rz0))
         }
-        let beta = rz_new / rz;
-        rz = rz_new;
-        for (di, zi) in w.d.iter_mut().zip(&w.z) {
-            *di = zi + beta * *di;
-        }
+        Err((_, k)) => Err(k),
     }
-    Err(CG_MAX_ITERATIONS)
 }
 
 /// The ratio of the space-time factorisation's multiply-adds ([`ordering::cholesky_flops`]
@@ -288,7 +241,7 @@ fn time_grid_step(
     shift: f64,
     g: &[f64],
     p: &mut [f64],
-    w: &mut timegrid::CgWork,
+    w: &mut cg::CgWork,
     b: &mut [f64],
     (tight_below, tight): (f64, f64),
 ) -> Result<(usize, bool), usize> {
@@ -306,7 +259,8 @@ fn time_grid_step(
         }
     };
     let (cp, ri) = (&pattern.col_ptr, &pattern.row_idx);
-    match timegrid::pcg(cp, ri, values, shift, tg, b, p, &done, TIME_GRID_MAX_ITERATIONS, w) {
+    let mut precond = |r: &[f64], z: &mut [f64]| tg.apply(r, z);
+    match cg::pcg(cp, ri, values, shift, &mut precond, b, p, &done, TIME_GRID_MAX_ITERATIONS, w) {
         Ok(out) => Ok((out.iterations, out.rz0 <= tight_below)),
         Err((_, k)) => Err(k),
     }
@@ -317,7 +271,7 @@ enum Inner<'p> {
     /// The space-time sparse Cholesky factor (and CG preconditioned by the last one).
     Direct(Factor<'p>),
     /// PCG with multigrid in time; `b` holds the right-hand side.
-    TimeGrid(Box<TimeGrid>, timegrid::CgWork, Vec<f64>),
+    TimeGrid(Box<TimeGrid>, cg::CgWork, Vec<f64>),
 }
 
 /// Smallest non-zero damping, relative to the mean Hessian diagonal.
@@ -404,7 +358,7 @@ pub fn minimize(
         Some(tg) => {
             // The space-time analysis is not needed further: free it now.
             drop(symbolic);
-            Inner::TimeGrid(Box::new(tg), timegrid::CgWork::new(n), vec![0.0; n])
+            Inner::TimeGrid(Box::new(tg), cg::CgWork::new(n), vec![0.0; n])
         }
         None => Inner::Direct(Factor::new(pattern, symbolic, parallelism(s.threads))?),
     };
@@ -415,7 +369,8 @@ pub fn minimize(
     let mut x_new = vec![0.0; n];
     let mut mu_reg = 0.0f64;
     let mut factor_undamped = false;
-    let mut cg_work = CgWork { r: vec![0.0; n], z: vec![0.0; n], d: vec![0.0; n], hd: vec![0.0; n] };
+    let mut cg_work = cg::CgWork::new(n);
+    let mut cg_rhs = vec![0.0; n];
     let mut last = (f64::INFINITY, f64::INFINITY);
     for it in 0..s.max_iterations {
         let e = obj.hessian(pattern, &x, &mut g, &mut values)?;
@@ -469,7 +424,7 @@ pub fn minimize(
                     }
                 }
             } else if let (true, Inner::Direct(factor)) = (by_cg, &mut inner) {
-                match newton_cg(factor, pattern, &values, &g, &mut p, &mut cg_work, tight) {
+                match newton_cg(factor, pattern, &values, &g, &mut p, &mut cg_work, &mut cg_rhs, tight) {
                     Ok((k, cg_exact)) => {
                         stats.cg_iterations += k;
                         exact = cg_exact;

@@ -79,6 +79,26 @@ pub fn dot(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
+/// y = (H + shift·I) x for the lower-triangle CSC matrix (`col_ptr`, `row_idx`, `values`).
+pub fn sym_matvec(col_ptr: &[u32], row_idx: &[u32], values: &[f64], shift: f64, x: &[f64], y: &mut [f64]) {
+    for (yi, xi) in y.iter_mut().zip(x) {
+        *yi = shift * xi;
+    }
+    for c in 0..x.len() {
+        let (a, b) = (col_ptr[c] as usize, col_ptr[c + 1] as usize);
+        let xc = x[c];
+        let mut acc = 0.0;
+        for k in a..b {
+            let i = row_idx[k] as usize;
+            y[i] += values[k] * xc;
+            if i != c {
+                acc += values[k] * x[i];
+            }
+        }
+        y[c] += acc;
+    }
+}
+
 /// Backtracking Armijo line search along `p` from `x` (energy `e`, slope `slope` = gᵀp < 0).
 /// Steps where U is undefined (an element inverted) are shortened too. Returns the
 /// accepted step length and energy, writing the new point to `x_new`; on failure `obj`

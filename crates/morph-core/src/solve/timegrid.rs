@@ -1,5 +1,5 @@
 //! Multigrid in time: a preconditioner for the block-tridiagonal space-time Hessian that
-//! never factors the whole space-time matrix, and preconditioned conjugate gradients with it.
+//! never factors the whole space-time matrix (for conjugate gradients, [`super::cg`]).
 //!
 //! The Hessian over the free coordinates (unknown s·pf + r = local coordinate r of slot s)
 //! is block tridiagonal in time,
@@ -27,7 +27,7 @@
 //!   (a preconditioner for CG).
 //!
 //! A block that is not positive definite (H indefinite far from the optimum) makes
-//! [`TimeGrid::setup`] fail; CG reports negative curvature ([`CgFailure`]): the caller adds
+//! [`TimeGrid::setup`] fail; CG reports negative curvature ([`super::cg::CgFailure`]): the caller adds
 //! a Levenberg shift μI and retries, as with the direct factor.
 
 use super::ordering::SpaceTime;
@@ -522,131 +522,10 @@ fn prolong_add(pf: usize, coarse: &Level, fine: &mut Level) {
     }
 }
 
-/// y = (H + shift·I) x for the lower-triangle CSC matrix (`col_ptr`, `row_idx`, `values`).
-pub fn sym_matvec(col_ptr: &[u32], row_idx: &[u32], values: &[f64], shift: f64, x: &[f64], y: &mut [f64]) {
-    for (yi, xi) in y.iter_mut().zip(x) {
-        *yi = shift * xi;
-    }
-    for c in 0..x.len() {
-        let (a, b) = (col_ptr[c] as usize, col_ptr[c + 1] as usize);
-        let xc = x[c];
-        let mut acc = 0.0;
-        for k in a..b {
-            let i = row_idx[k] as usize;
-            y[i] += values[k] * xc;
-            if i != c {
-                acc += values[k] * x[i];
-            }
-        }
-        y[c] += acc;
-    }
-}
-
-/// Why PCG stopped without a solution.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum CgFailure {
-    /// pᵀHp ≤ 0 for a search direction: H (+ shift) is not positive definite.
-    NegativeCurvature,
-    /// The preconditioner gave rᵀM⁻¹r ≤ 0 (not positive definite).
-    Preconditioner,
-    /// The residual did not fall below the tolerance within the iteration limit.
-    MaxIterations,
-}
-
-/// Work vectors for [`pcg`].
-pub struct CgWork {
-    r: Vec<f64>,
-    z: Vec<f64>,
-    p: Vec<f64>,
-    q: Vec<f64>,
-}
-
-impl CgWork {
-    pub fn new(n: usize) -> CgWork {
-        CgWork { r: vec![0.0; n], z: vec![0.0; n], p: vec![0.0; n], q: vec![0.0; n] }
-    }
-}
-
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
-}
-
-/// What a [`pcg`] solve reached.
-#[derive(Clone, Copy, Debug)]
-pub struct CgOutcome {
-    pub iterations: usize,
-    /// bᵀM⁻¹b, the preconditioned norm² of the right-hand side (≈ bᵀH⁻¹b when M ≈ H).
-    pub rz0: f64,
-    /// rᵀM⁻¹r at the last preconditioner application.
-    pub rz: f64,
-    /// ‖b − (H + shift·I)x‖ / ‖b‖, the true residual.
-    pub relative_residual: f64,
-}
-
-/// Solve (H + shift·I) x = b by conjugate gradients preconditioned with `tg` (set up for
-/// the same matrix) from x = 0, until `done(rz0, rz, ‖r‖/‖b‖)` holds (rz = rᵀM⁻¹r, rz0
-/// its first value): checked on the recurrence's residual, then confirmed on the true
-/// residual b − (H + shift·I)x (the recurrence drifts in round-off).
-#[allow(clippy::too_many_arguments)]
-pub fn pcg(
-    col_ptr: &[u32],
-    row_idx: &[u32],
-    values: &[f64],
-    shift: f64,
-    tg: &mut TimeGrid,
-    b: &[f64],
-    x: &mut [f64],
-    done: &dyn Fn(f64, f64, f64) -> bool,
-    max_iterations: usize,
-    w: &mut CgWork,
-) -> Result<CgOutcome, (CgFailure, usize)> {
-    let bn = dot(b, b).sqrt();
-    x.iter_mut().for_each(|v| *v = 0.0);
-    if bn == 0.0 {
-        return Ok(CgOutcome { iterations: 0, rz0: 0.0, rz: 0.0, relative_residual: 0.0 });
-    }
-    w.r.copy_from_slice(b);
-    tg.apply(&w.r, &mut w.z);
-    let mut rz = dot(&w.r, &w.z);
-    if rz.is_nan() || rz <= 0.0 {
-        return Err((CgFailure::Preconditioner, 0));
-    }
-    let rz0 = rz;
-    w.p.copy_from_slice(&w.z);
-    for it in 1..=max_iterations {
-        sym_matvec(col_ptr, row_idx, values, shift, &w.p, &mut w.q);
-        let pq = dot(&w.p, &w.q);
-        if pq.is_nan() || pq <= 0.0 {
-            return Err((CgFailure::NegativeCurvature, it));
-        }
-        let alpha = rz / pq;
-        for ((xi, ri), (pi, qi)) in x.iter_mut().zip(w.r.iter_mut()).zip(w.p.iter().zip(&w.q)) {
-            *xi += alpha * pi;
-            *ri -= alpha * qi;
-        }
-        tg.apply(&w.r, &mut w.z);
-        let rz_new = dot(&w.r, &w.z);
-        if rz_new.is_nan() || rz_new < 0.0 {
-            return Err((CgFailure::Preconditioner, it));
-        }
-        if done(rz0, rz_new, dot(&w.r, &w.r).sqrt() / bn) {
-            sym_matvec(col_ptr, row_idx, values, shift, x, &mut w.q);
-            let true_r = b.iter().zip(&w.q).map(|(bi, qi)| (bi - qi) * (bi - qi)).sum::<f64>().sqrt() / bn;
-            if done(rz0, rz_new, true_r) {
-                return Ok(CgOutcome { iterations: it, rz0, rz: rz_new, relative_residual: true_r });
-            }
-        }
-        let beta = rz_new / rz;
-        rz = rz_new;
-        for i in 0..x.len() {
-            w.p[i] = w.z[i] + beta * w.p[i];
-        }
-    }
-    Err((CgFailure::MaxIterations, max_iterations))
-}
-
 #[cfg(test)]
 mod tests {
+    use super::super::cg::{pcg, CgWork};
+    use super::super::objective::{dot, sym_matvec};
     use super::*;
 
     /// A block-tridiagonal SPD matrix over a path graph of `pf` coordinates per slot, chains
@@ -732,7 +611,8 @@ mod tests {
             let b: Vec<f64> = (0..n).map(|i| ((i * 7919) % 13) as f64 - 6.0).collect();
             let mut x = vec![0.0; n];
             let done = |_: f64, _: f64, rel: f64| rel <= 1e-10;
-            let its = pcg(&cp, &ri, &v, 0.0, &mut tg, &b, &mut x, &done, 200, &mut CgWork::new(n)).unwrap().iterations;
+            let mut m = |r: &[f64], z: &mut [f64]| tg.apply(r, z);
+            let its = pcg(&cp, &ri, &v, 0.0, &mut m, &b, &mut x, &done, 200, &mut CgWork::new(n)).unwrap().iterations;
             let mut y = vec![0.0; n];
             sym_matvec(&cp, &ri, &v, 0.0, &x, &mut y);
             let err: f64 = y.iter().zip(&b).map(|(a, b)| (a - b) * (a - b)).sum::<f64>().sqrt();
