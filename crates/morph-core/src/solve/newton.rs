@@ -10,13 +10,13 @@
 //! few iterations cost far less than a factorisation, and when they do not converge (or
 //! meet non-positive curvature) the step is factored as before. The stop tests below read
 //! a CG step only when it was solved to 1 % of the test's own threshold (see
-//! [`newton_cg`]). Levels whose space-time factorisation would be expensive (at least
+//! `newton_cg`). Levels whose space-time factorisation would be expensive (at least
 //! [`NewtonSettings::time_grid_flops_ratio`] multiply-adds per frame and spatial block
 //! factor entry: large 2D meshes at many steps) never factor the space-time matrix: each
 //! step is solved by conjugate gradients preconditioned with multigrid in time
 //! ([`timegrid`]: only every frame's spatial block is factored, single-threaded), damped by the same μ when a block or H is not positive
 //! definite, and read by the stop tests only when solved to a relative residual of 1e-6
-//! and within 1 % of their threshold ([`time_grid_step`]). The preconditioner is set up
+//! and within 1 % of their threshold (`time_grid_step`). The preconditioner is set up
 //! afresh for every step: kept from the previous iterate (as the factor is) it cost more
 //! PCG iterations than the setups it saved (swirl256: 6.1 s instead of 3.9 s).
 //! Convergence: the Newton decrement
