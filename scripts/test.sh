@@ -37,6 +37,8 @@ check() {
   else
     FAILED=$((FAILED + 1))
     RESULTS+=("FAILED  $name (${DT}s, exit $RC)")
+    # Its first error lines, so the summary's tail says why.
+    while IFS= read -r line; do RESULTS+=("          $line"); done < <(strip_ansi <"$LOGS/$name.log" | grep -E -m 3 -A 2 '^(error|Error|ERROR|✖|×)' | cut -c1-160 | head -n 9)
   fi
   return "$RC"
 }
