@@ -1,5 +1,6 @@
 //! The space-time orderings of the Hessian: recognised on every reference case, never
-//! costlier than AMD there, and a valid permutation (faer checks it on analysis).
+//! costlier than AMD there at 64 steps (within 1.7× of it at few steps, where AMD is no
+//! longer analysed), and a valid permutation (faer checks it on analysis).
 #![cfg(not(target_arch = "wasm32"))]
 
 use faer::sparse::linalg::cholesky::{
@@ -35,11 +36,17 @@ fn compare(name: &str, steps: usize) -> (f64, f64, &'static str, usize) {
 
 #[test]
 fn space_time_orderings_beat_amd_on_the_reference_cases() {
-    for (name, steps) in [("bar-arch", 64), ("gymnast-ab", 64), ("gymnast-abc", 16), ("bar-rot90", 8)] {
+    for (name, steps) in [("bar-arch", 64), ("gymnast-ab", 64), ("gymnast-abc", 64), ("bar-rot90", 64)] {
         let (amd, chosen, which, n) = compare(name, steps);
         eprintln!("{name} at {steps} steps: AMD {amd:.3e}, {which} {chosen:.3e}");
-        assert!(n >= 2, "{name}: the space-time structure was not recognised");
+        assert_eq!(n, 2, "{name}: the space-time structure was not recognised (or AMD analysed too)");
         assert!(chosen <= amd, "{name}: {which} needs {chosen:.3e} flops, AMD {amd:.3e}");
+    }
+    // Few steps: AMD (no longer analysed) can need fewer flops, by at most 1.7× measured.
+    for (name, steps) in [("gymnast-abc", 16), ("bar-rot90", 8), ("bar-arch", 4)] {
+        let (amd, chosen, which, _) = compare(name, steps);
+        eprintln!("{name} at {steps} steps: AMD {amd:.3e}, {which} {chosen:.3e}");
+        assert!(chosen <= 1.7 * amd, "{name} at {steps} steps: {which} {chosen:.3e} flops, AMD {amd:.3e}");
     }
     // The 35-quad gymnast is wide enough for cuts in space to pay (measured 1.37× fewer
     // flops than AMD at 64 steps).

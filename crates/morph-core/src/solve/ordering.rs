@@ -19,9 +19,6 @@ use faer::sparse::SymbolicSparseColMatRef;
 use faer::Side;
 use std::collections::HashMap;
 
-/// Below this many factorisation flops per stored entry of the Hessian, AMD is analysed too.
-const AMD_FLOPS_PER_ENTRY: f64 = 600.0;
-
 /// Boxes with at most this many unknowns are not dissected further.
 const LEAF_UNKNOWNS: usize = 16;
 
@@ -351,10 +348,12 @@ pub struct Analysis {
 }
 
 /// Analyse the lower-triangle `pattern` (unknown `s·per_frame + r` is coordinate r of slot
-/// s) under the space-time orderings, and AMD where factorisations are cheap or the pattern
-/// is not of that form, and keep the one with the fewest flops. (On the reference, scale
-/// and 3D cases at 64 steps AMD needed 1.1–4.1× the flops of the better space-time
-/// ordering; see the README's Benchmarks.)
+/// s) under the space-time orderings and keep the one with the fewest flops; AMD only where
+/// the pattern is not of that form. (On the reference, scale and 3D cases at 64 steps AMD
+/// needed 1.1–4.1× the flops of the better space-time ordering. At ≤ 16 steps it sometimes
+/// needed fewer, by up to 1.7×, but those factorisations are cheap and its analysis is
+/// not: analysing it too cost bar-arch 8 % and bar-rot90 12 % of their instructions; see
+/// docs/benchmarks.md.)
 /// Supernodal is forced: on these Hessians it measured 1.3–3× faster than the simplicial
 /// kernel faer's heuristic picks for small meshes.
 pub fn analyse(pattern: SymbolicSparseColMatRef<'_, u32>, per_frame: usize) -> Option<Analysis> {
@@ -390,11 +389,7 @@ pub fn analyse(pattern: SymbolicSparseColMatRef<'_, u32>, per_frame: usize) -> O
             }
         }
     }
-    // Where a factorisation is cheap next to the pattern's size (few frames, a small mesh)
-    // AMD's analysis costs about one factorisation and AMD often wins (measured on the
-    // reference cases below 16 steps, by up to 1.7×): analyse it too.
-    let cheap = best.as_ref().is_none_or(|b| b.0 < AMD_FLOPS_PER_ENTRY * pattern.compute_nnz() as f64);
-    if cheap {
+    if best.is_none() {
         let amd = factorize_symbolic_cholesky(pattern, Side::Lower, SymmetricOrdering::Amd, params).ok()?;
         let flops = cholesky_flops(&amd);
         candidates.push(("amd", flops));
