@@ -6,8 +6,8 @@
 //! (unknowns × 2 × unknowns per frame, the fill of a frame-by-frame ordering; AMD can
 //! exceed it a little on thin meshes: 6.33e5 vs 6.17e5 on the 24-quad bar at 64 steps)
 //! is under the limit, nothing more is done. Otherwise faer's symbolic analysis under AMD
-//! (cheaper to run than Newton's space-time orders, whose factors were 1.1–4.1× smaller at
-//! 64 steps and at most 1.7× larger at ≤ 16 measured: `tests/ordering.rs`)
+//! (cheaper to run than Newton's space-time orders, which needed 1.1–4.1× fewer flops at
+//! 64 steps and at most 1.7× more at ≤ 16 measured: `tests/ordering.rs`; it errs large)
 //! counts the factor's entries exactly at the final step count when that level has at
 //! most [`PROBE_UNKNOWNS`] unknowns, else at the largest ladder level that has, scaled by
 //! the square of the free-frame ratio: measured on grids, the entries per free frame grow
