@@ -6,8 +6,9 @@
 //! (unknowns × 2 × unknowns per frame, the fill of a frame-by-frame ordering; AMD can
 //! exceed it a little on thin meshes: 6.33e5 vs 6.17e5 on the 24-quad bar at 64 steps)
 //! is under the limit, nothing more is done. Otherwise faer's symbolic analysis under AMD
-//! (cheaper to run than Newton's space-time orders, which needed 1.1–4.1× fewer flops at
-//! 64 steps and at most 1.7× more at ≤ 16 measured: `tests/ordering.rs`; it errs large)
+//! (cheaper to run than Newton's space-time orders; those needed 1.1–4.1× fewer flops at
+//! 64 steps, so the estimate errs large there, and up to 1.7× more at ≤ 16 steps, where
+//! problems are far below the limit: `tests/ordering.rs`)
 //! counts the factor's entries exactly at the final step count when that level has at
 //! most [`PROBE_UNKNOWNS`] unknowns, else at the largest ladder level that has, scaled by
 //! the square of the free-frame ratio: measured on grids, the entries per free frame grow
