@@ -123,6 +123,43 @@ test('live re-solve timings: warm start from the previous live path vs the ARAP 
   expectNoProblems(problems);
 });
 
+test('live re-solve timings on the gymnast (16 steps, warm start)', async ({ page }) => {
+  const problems = watchProblems(page);
+  await openApp(page);
+  const before = await page.evaluate(() => window.__morph.solves);
+  await page.click('[data-demo=gymnast-ab]');
+  await solved(page, before + 1);
+  await page.click('[data-mode=edit]');
+  await expect(node(page, 'target', 40)).toBeVisible();
+  await page.keyboard.press('Space');
+  await expect(page.locator('body')).toHaveAttribute('data-playing', 'false');
+  const [x, y] = await centreOf(page, 'target', 40);
+  await page.mouse.move(x, y);
+  await page.mouse.down();
+  const moves = 24;
+  for (let i = 0, k = 0; i < moves; i++) {
+    k += i < moves / 2 ? 1 : -1;
+    await page.mouse.move(x + k, y - k);
+    await page.waitForTimeout(80);
+  }
+  await page.waitForTimeout(300);
+  const t = await page.evaluate(() => window.__morph.timings);
+  await page.mouse.up();
+  const reps = t.liveReports;
+  expect(reps.flatMap((l) => l.notes)).toEqual([]);
+  // The first live solve of the drag follows the 64-step path (no 16-step path to warm-start from): excluded.
+  const ix = reps.map((l, i) => (i > 0 && l.init === 'given' ? i : -1)).filter((i) => i >= 0);
+  expect(ix.length).toBeGreaterThanOrEqual(8);
+  recordTiming('gymnast drag re-solve at 16 steps, playback paused, warm start (previous live path)', {
+    roundTripMs: stats(ix.map((i) => t.liveRoundTripMs[i]!)),
+    coreCallMs: stats(ix.map((i) => t.liveWorkerMs[i]!)),
+    solverMs: stats(ix.map((i) => reps[i]!.total_ms)),
+    newtonIterations: stats(ix.map((i) => reps[i]!.levels[0]!.iterations)),
+    factorizations: stats(ix.map((i) => reps[i]!.levels[0]!.factorizations)),
+  });
+  expectNoProblems(problems);
+});
+
 test('point pairs on a blank project: four points, placed again on the target, one quad → a solved morph', async ({ page }) => {
   const problems = watchProblems(page);
   await openApp(page);
