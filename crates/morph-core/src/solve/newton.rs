@@ -165,6 +165,39 @@ const CG_TOL: f64 = 1e-2;
 /// a failed attempt costs at most about half a factorisation.
 const CG_MAX_ITERATIONS: usize = 6;
 
+/// The work buffers of a level's conjugate-gradient Newton steps (either preconditioner).
+struct NewtonCg {
+    work: cg::CgWork,
+    /// The right-hand side −g.
+    rhs: Vec<f64>,
+}
+
+impl NewtonCg {
+    fn new(n: usize) -> NewtonCg {
+        NewtonCg { work: cg::CgWork::new(n), rhs: vec![0.0; n] }
+    }
+
+    /// [`cg::pcg`] on (H + shift·I)·p = −g; `Err` with the iterations it took.
+    #[allow(clippy::too_many_arguments)]
+    fn solve(
+        &mut self,
+        pattern: &HessianPattern,
+        values: &[f64],
+        shift: f64,
+        g: &[f64],
+        p: &mut [f64],
+        precond: &mut dyn FnMut(&[f64], &mut [f64]),
+        done: &dyn Fn(f64, f64, f64) -> bool,
+        max_iterations: usize,
+    ) -> Result<cg::CgOutcome, usize> {
+        for (bi, gi) in self.rhs.iter_mut().zip(g) {
+            *bi = -gi;
+        }
+        let (cp, ri) = (&pattern.col_ptr, &pattern.row_idx);
+        cg::pcg(cp, ri, values, shift, precond, &self.rhs, p, done, max_iterations, &mut self.work).map_err(|(_, k)| k)
+    }
+}
+
 /// Solve H·p = −g by conjugate gradients ([`cg::pcg`]) preconditioned with the last
 /// undamped factorisation M (of an earlier iterate's Hessian) within
 /// [`CG_MAX_ITERATIONS`], until the residual r has rᵀM⁻¹r ≤ `CG_TOL`²·gᵀM⁻¹g, or ≤
@@ -177,20 +210,15 @@ const CG_MAX_ITERATIONS: usize = 6;
 /// decrement −gᵀp of CG is a lower bound of the exact gᵀH⁻¹g, short by ‖p − p*‖²_H =
 /// rᵀH⁻¹r; with M ≈ H that is ≈ rᵀM⁻¹r ≤ `tight`. M ≈ H along g is checked: −gᵀp within
 /// a factor 2 of gᵀM⁻¹g (a stale M stiffer than H, which would hide a decrement, fails it).
-#[allow(clippy::too_many_arguments)]
 fn newton_cg(
     factor: &mut Factor,
     pattern: &HessianPattern,
     values: &[f64],
     g: &[f64],
     p: &mut [f64],
-    w: &mut cg::CgWork,
-    b: &mut [f64],
+    ncg: &mut NewtonCg,
     (tight_below, tight): (f64, f64),
 ) -> Result<(usize, bool), usize> {
-    for (bi, gi) in b.iter_mut().zip(g) {
-        *bi = -gi;
-    }
     let done = |rz0: f64, rz: f64, _: f64| {
         rz <= if rz0 <= tight_below { (CG_TOL * CG_TOL * rz0).min(tight) } else { CG_TOL * CG_TOL * rz0 }
     };
@@ -198,14 +226,9 @@ fn newton_cg(
         z.copy_from_slice(r);
         factor.apply(z);
     };
-    let (cp, ri) = (&pattern.col_ptr, &pattern.row_idx);
-    match cg::pcg(cp, ri, values, 0.0, &mut precond, b, p, &done, CG_MAX_ITERATIONS, w) {
-        Ok(out) => {
-            let decrement = -dot(g, p);
-            Ok((out.iterations, out.rz0 <= tight_below && decrement >= 0.5 * out.rz0 && decrement <= 2.0 * out.rz0))
-        }
-        Err((_, k)) => Err(k),
-    }
+    let out = ncg.solve(pattern, values, 0.0, g, p, &mut precond, &done, CG_MAX_ITERATIONS)?;
+    let decrement = -dot(g, p);
+    Ok((out.iterations, out.rz0 <= tight_below && decrement >= 0.5 * out.rz0 && decrement <= 2.0 * out.rz0))
 }
 
 /// The ratio of the space-time factorisation's multiply-adds ([`ordering::cholesky_flops`]
@@ -241,15 +264,11 @@ fn time_grid_step(
     shift: f64,
     g: &[f64],
     p: &mut [f64],
-    w: &mut cg::CgWork,
-    b: &mut [f64],
+    ncg: &mut NewtonCg,
     (tight_below, tight): (f64, f64),
 ) -> Result<(usize, bool), usize> {
     if !tg.setup(&pattern.col_ptr, values, shift) {
         return Err(0);
-    }
-    for (bi, gi) in b.iter_mut().zip(g) {
-        *bi = -gi;
     }
     let done = |rz0: f64, rz: f64, rel: f64| {
         if rz0 <= tight_below {
@@ -258,20 +277,17 @@ fn time_grid_step(
             rz <= CG_TOL * CG_TOL * rz0
         }
     };
-    let (cp, ri) = (&pattern.col_ptr, &pattern.row_idx);
     let mut precond = |r: &[f64], z: &mut [f64]| tg.apply(r, z);
-    match cg::pcg(cp, ri, values, shift, &mut precond, b, p, &done, TIME_GRID_MAX_ITERATIONS, w) {
-        Ok(out) => Ok((out.iterations, out.rz0 <= tight_below)),
-        Err((_, k)) => Err(k),
-    }
+    let out = ncg.solve(pattern, values, shift, g, p, &mut precond, &done, TIME_GRID_MAX_ITERATIONS)?;
+    Ok((out.iterations, out.rz0 <= tight_below))
 }
 
 /// How a level solves its Newton systems.
 enum Inner<'p> {
     /// The space-time sparse Cholesky factor (and CG preconditioned by the last one).
     Direct(Factor<'p>),
-    /// PCG with multigrid in time; `b` holds the right-hand side.
-    TimeGrid(Box<TimeGrid>, cg::CgWork, Vec<f64>),
+    /// PCG with multigrid in time.
+    TimeGrid(Box<TimeGrid>),
 }
 
 /// Smallest non-zero damping, relative to the mean Hessian diagonal.
@@ -358,7 +374,7 @@ pub fn minimize(
         Some(tg) => {
             // The space-time analysis is not needed further: free it now.
             drop(symbolic);
-            Inner::TimeGrid(Box::new(tg), cg::CgWork::new(n), vec![0.0; n])
+            Inner::TimeGrid(Box::new(tg))
         }
         None => Inner::Direct(Factor::new(pattern, symbolic, parallelism(s.threads))?),
     };
@@ -369,8 +385,7 @@ pub fn minimize(
     let mut x_new = vec![0.0; n];
     let mut mu_reg = 0.0f64;
     let mut factor_undamped = false;
-    let mut cg_work = cg::CgWork::new(n);
-    let mut cg_rhs = vec![0.0; n];
+    let mut ncg = NewtonCg::new(n);
     let mut last = (f64::INFINITY, f64::INFINITY);
     for it in 0..s.max_iterations {
         let e = obj.hessian(pattern, &x, &mut g, &mut values)?;
@@ -392,8 +407,9 @@ pub fn minimize(
                     p.copy_from_slice(&g);
                     factor.solve(&values, &mut p)
                 }
-                Inner::TimeGrid(tg, w, b) => {
-                    time_grid_step(tg, pattern, &values, 0.0, &g, &mut p, w, b, (f64::INFINITY, f64::INFINITY)).is_ok()
+                Inner::TimeGrid(tg) => {
+                    time_grid_step(tg, pattern, &values, 0.0, &g, &mut p, &mut ncg, (f64::INFINITY, f64::INFINITY))
+                        .is_ok()
                 }
             };
             let stop = if definite { StopReason::Converged } else { StopReason::Stationary };
@@ -410,9 +426,9 @@ pub fn minimize(
         for _attempt in 0..40 {
             let by_cg = std::mem::take(&mut try_cg);
             let exact;
-            if let Inner::TimeGrid(tg, w, b) = &mut inner {
+            if let Inner::TimeGrid(tg) = &mut inner {
                 stats.factorizations += 1;
-                match time_grid_step(tg, pattern, &values, mu_reg * scale, &g, &mut p, w, b, tight) {
+                match time_grid_step(tg, pattern, &values, mu_reg * scale, &g, &mut p, &mut ncg, tight) {
                     Ok((k, step_exact)) => {
                         stats.cg_iterations += k;
                         exact = step_exact;
@@ -424,7 +440,7 @@ pub fn minimize(
                     }
                 }
             } else if let (true, Inner::Direct(factor)) = (by_cg, &mut inner) {
-                match newton_cg(factor, pattern, &values, &g, &mut p, &mut cg_work, &mut cg_rhs, tight) {
+                match newton_cg(factor, pattern, &values, &g, &mut p, &mut ncg, tight) {
                     Ok((k, cg_exact)) => {
                         stats.cg_iterations += k;
                         exact = cg_exact;
