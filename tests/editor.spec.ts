@@ -10,6 +10,22 @@ async function centreOf(page: Page, side: 'source' | 'target', n: number): Promi
   return [b.x + b.width / 2, b.y + b.height / 2];
 }
 
+/**
+ * Edit mode, playback paused (so that headless Chromium's software WebGL in the preview pane
+ * does not compete with the worker for the CPU), and the mouse pressed on target node `n`;
+ * returns where.
+ */
+async function pressPaused(page: Page, n: number): Promise<[number, number]> {
+  await page.click('[data-mode=edit]');
+  await expect(node(page, 'target', n)).toBeVisible();
+  await page.keyboard.press('Space');
+  await expect(page.locator('body')).toHaveAttribute('data-playing', 'false');
+  const [x, y] = await centreOf(page, 'target', n);
+  await page.mouse.move(x, y);
+  await page.mouse.down();
+  return [x, y];
+}
+
 /** Median, min, max and count, rounded to 0.1. */
 function stats(v: number[]): { median: number; min: number; max: number; n: number } {
   const s = [...v].sort((a, b) => a - b);
@@ -70,15 +86,8 @@ test('dragging a target node re-solves live (16 steps, warm-started) and in full
 test('live re-solve timings: warm start from the previous live path vs the ARAP start', async ({ page }) => {
   const problems = watchProblems(page);
   await openApp(page);
-  await page.click('[data-mode=edit]');
-  await expect(node(page, 'target', 23)).toBeVisible();
-  // Paused, so that headless Chromium's software WebGL (playback in the preview pane) does
-  // not compete with the worker for the CPU: this compares the two starts, not the renderer.
-  await page.keyboard.press('Space');
-  await expect(page.locator('body')).toHaveAttribute('data-playing', 'false');
-  const [x, y] = await centreOf(page, 'target', 23);
-  await page.mouse.move(x, y);
-  await page.mouse.down();
+  // Paused: this compares the two starts, not the renderer.
+  const [x, y] = await pressPaused(page, 23);
   // One long drag, out and back, a move every 60 ms, switching between the two starts at
   // every move (so both see the same load and the same shapes).
   const moves = 48;
@@ -129,13 +138,7 @@ test('live re-solve timings on the gymnast (16 steps, warm start)', async ({ pag
   const before = await page.evaluate(() => window.__morph.solves);
   await page.click('[data-demo=gymnast-ab]');
   await solved(page, before + 1);
-  await page.click('[data-mode=edit]');
-  await expect(node(page, 'target', 40)).toBeVisible();
-  await page.keyboard.press('Space');
-  await expect(page.locator('body')).toHaveAttribute('data-playing', 'false');
-  const [x, y] = await centreOf(page, 'target', 40);
-  await page.mouse.move(x, y);
-  await page.mouse.down();
+  const [x, y] = await pressPaused(page, 40);
   const moves = 24;
   for (let i = 0, k = 0; i < moves; i++) {
     k += i < moves / 2 ? 1 : -1;
