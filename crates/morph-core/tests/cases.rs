@@ -101,3 +101,22 @@ fn time_grid_meets_reference() {
         assert_ne!(work(&tg), work(&direct), "{name}: the time grid was not used");
     }
 }
+
+/// Every level of every reference case with every factorisation in single precision
+/// (forced: these meshes are below the threshold) meets the reference energies: single
+/// precision only preconditions CG on the double-precision Hessian, and the stop tests are
+/// the same. The work counts differ from the double-precision solves (it did run).
+#[test]
+fn single_precision_factors_meet_reference() {
+    for name in ["bar-arch", "bar-rot90", "gymnast-ab", "gymnast-abc"] {
+        let newton = NewtonSettings { single_precision_flops: 0.0, ..Default::default() };
+        let single = check_with(name, &SolveOptions { newton, ..Default::default() });
+        let newton = NewtonSettings { single_precision_flops: f64::INFINITY, ..Default::default() };
+        let double = check_with(name, &SolveOptions { newton, ..Default::default() });
+        let work = |s: &morph_core::solve::Solution| {
+            s.report.levels.iter().map(|l| (l.iterations, l.factorizations, l.cg_iterations)).collect::<Vec<_>>()
+        };
+        eprintln!("{name}: single {:?}, double {:?}", work(&single), work(&double));
+        assert_ne!(work(&single), work(&double), "{name}: no single-precision factorisation ran");
+    }
+}

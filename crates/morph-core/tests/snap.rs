@@ -90,3 +90,25 @@ fn time_grid_solves_the_twist() {
         assert_ne!(work(&tg), work(&direct), "{energy:?}: the time grid was not used");
     }
 }
+
+/// The twist (an indefinite Hessian on most iterations) with every factorisation in single
+/// precision (forced) reaches the double-precision optimum under both energies.
+#[test]
+fn single_precision_solves_the_twist() {
+    use morph_core::solve::newton::NewtonSettings;
+    let p = load_case("scale/swirl16");
+    for energy in [StepEnergy::Paper, StepEnergy::Symmetric] {
+        let with = |flops: f64| {
+            let newton = NewtonSettings { single_precision_flops: flops, ..Default::default() };
+            let opts = SolveOptions { steps: Some(64), energy: Some(energy), newton, ..Default::default() };
+            solve(&p, &opts, &mut |_| true).unwrap()
+        };
+        let (single, double) = (with(0.0), with(f64::INFINITY));
+        assert!(single.report.converged, "{energy:?}: {:?}", single.report);
+        assert!(rel(single.energy, double.energy) < 1e-10, "{energy:?}: {} vs {}", single.energy, double.energy);
+        let work =
+            |s: &Solution| s.report.levels.iter().map(|l| (l.factorizations, l.cg_iterations)).collect::<Vec<_>>();
+        eprintln!("{energy:?}: single {:?}, double {:?}", work(&single), work(&double));
+        assert_ne!(work(&single), work(&double), "{energy:?}: no single-precision factorisation ran");
+    }
+}

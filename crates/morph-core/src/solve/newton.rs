@@ -10,7 +10,12 @@
 //! few iterations cost far less than a factorisation, and when they do not converge (or
 //! meet non-positive curvature) the step is factored as before. The stop tests below read
 //! a CG step only when it was solved to 1 % of the test's own threshold (see
-//! `newton_cg`). Levels whose space-time factorisation would be expensive (at least
+//! `newton_cg`). Levels whose factorisation has at least [`SINGLE_PRECISION_FLOPS`]
+//! multiply-adds factor H + μI in single precision instead (half the memory traffic, twice
+//! the SIMD lanes) and solve every step by CG on the double-precision H preconditioned with
+//! it, to the same tolerances; a level whose Hessians single precision does not serve (CG
+//! not converging in [`SINGLE_MAX_ITERATIONS`]) goes back to double-precision factors.
+//! Levels whose space-time factorisation would be expensive (at least
 //! [`NewtonSettings::time_grid_flops_ratio`] multiply-adds per frame and spatial block
 //! factor entry: large 2D meshes at many steps) never factor the space-time matrix: each
 //! step is solved by conjugate gradients preconditioned with multigrid in time
@@ -42,15 +47,30 @@ use std::rc::Rc;
 /// Sparse Cholesky of matrices with one fixed lower-triangle pattern: the fill-reducing
 /// ordering and supernodal symbolic analysis once (or reused: [`analysis`]) ([`ordering::analyse`]: AMD or a
 /// space-time ordering, whichever needs fewer flops), then numeric factorisations into
-/// reused buffers (faer).
+/// reused buffers (faer), in double precision or, as a preconditioner only, in single
+/// precision ([`Factor::factor_single`]).
 struct Factor<'p> {
     pattern: SymbolicSparseColMatRef<'p, u32>,
     symbolic: Rc<SymbolicCholesky<u32>>,
+    /// The double-precision factor; allocated on first use.
     l_values: Vec<f64>,
+    /// The single-precision factor and the matrix rounded to single; allocated on first use.
+    l_single: Vec<f32>,
+    a_single: Vec<f32>,
+    /// Right-hand sides rounded to single.
+    rhs_single: Vec<f32>,
     mem: MemBuffer,
-    /// `l_values` hold the last successful factorisation (a failed one overwrites them).
-    valid: bool,
+    /// Which factor holds the last successful factorisation (a failed one overwrites it).
+    valid: Precision,
     par: Par,
+}
+
+/// Which factor of a [`Factor`] is valid.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Precision {
+    None,
+    Double,
+    Single,
 }
 
 /// The last symbolic analysis and the pattern it is of. Re-solves of one problem at one
@@ -102,56 +122,96 @@ impl<'p> Factor<'p> {
     fn new(pattern: &'p HessianPattern, symbolic: Rc<SymbolicCholesky<u32>>, par: Par) -> Option<Self> {
         let n = pattern.n;
         let sym = SymbolicSparseColMatRef::new_checked(n, n, &pattern.col_ptr, None, &pattern.row_idx);
-        let req = StackReq::or(
+        let req = StackReq::any_of(&[
             symbolic.factorize_numeric_llt_scratch::<f64>(par, Default::default()),
             symbolic.solve_in_place_scratch::<f64>(1, par),
-        );
+            symbolic.factorize_numeric_llt_scratch::<f32>(par, Default::default()),
+            symbolic.solve_in_place_scratch::<f32>(1, par),
+        ]);
         let mem = MemBuffer::try_new(req).ok()?;
-        Some(Factor { pattern: sym, l_values: vec![0.0; symbolic.len_val()], symbolic, mem, valid: false, par })
+        Some(Factor {
+            pattern: sym,
+            l_values: Vec::new(),
+            l_single: Vec::new(),
+            a_single: Vec::new(),
+            rhs_single: Vec::new(),
+            symbolic,
+            mem,
+            valid: Precision::None,
+            par,
+        })
     }
 
     /// Solve with the last successful factorisation in place (M⁻¹·rhs, a preconditioner).
     fn apply(&mut self, rhs: &mut [f64]) {
         let n = rhs.len();
-        LltRef::new(&self.symbolic, &self.l_values).solve_in_place_with_conj(
-            Conj::No,
-            MatMut::from_column_major_slice_mut(rhs, n, 1),
-            self.par,
-            MemStack::new(&mut self.mem),
-        );
+        match self.valid {
+            Precision::Double => LltRef::new(&self.symbolic, &self.l_values).solve_in_place_with_conj(
+                Conj::No,
+                MatMut::from_column_major_slice_mut(rhs, n, 1),
+                self.par,
+                MemStack::new(&mut self.mem),
+            ),
+            Precision::Single => {
+                self.rhs_single.clear();
+                self.rhs_single.extend(rhs.iter().map(|&v| v as f32));
+                LltRef::new(&self.symbolic, &self.l_single).solve_in_place_with_conj(
+                    Conj::No,
+                    MatMut::from_column_major_slice_mut(&mut self.rhs_single, n, 1),
+                    self.par,
+                    MemStack::new(&mut self.mem),
+                );
+                for (r, &v) in rhs.iter_mut().zip(&self.rhs_single) {
+                    *r = v as f64;
+                }
+            }
+            Precision::None => unreachable!("apply needs a factorisation"),
+        }
     }
 
     /// Factor the matrix with lower-triangle `values` and solve for `rhs` in place;
     /// false if it is not numerically positive definite.
     fn solve(&mut self, values: &[f64], rhs: &mut [f64]) -> bool {
-        let mat = SparseColMatRef::new(self.pattern, values);
-        let stack = MemStack::new(&mut self.mem);
-        match self.symbolic.factorize_numeric_llt(
-            &mut self.l_values,
-            mat,
-            Side::Lower,
-            Default::default(),
-            self.par,
-            stack,
-            Default::default(),
-        ) {
-            Ok(llt) => {
-                self.valid = true;
-                let n = rhs.len();
-                llt.solve_in_place_with_conj(
-                    Conj::No,
-                    MatMut::from_column_major_slice_mut(rhs, n, 1),
-                    self.par,
-                    MemStack::new(&mut self.mem),
-                );
-                true
-            }
-            Err(_) => {
-                self.valid = false;
-                false
-            }
+        if self.l_values.is_empty() {
+            self.l_values = vec![0.0; self.symbolic.len_val()];
         }
+        let ok = factorize(&self.symbolic, self.pattern, values, &mut self.l_values, self.par, &mut self.mem);
+        self.valid = if ok { Precision::Double } else { Precision::None };
+        if ok {
+            self.apply(rhs);
+        }
+        ok
     }
+
+    /// Factor the matrix with lower-triangle `values`, rounded to single precision (half
+    /// the memory traffic and twice the SIMD lanes of [`Factor::solve`]), for use through
+    /// [`Factor::apply`] as a preconditioner; false if it is not positive definite in single
+    /// precision.
+    fn factor_single(&mut self, values: &[f64]) -> bool {
+        if self.l_single.is_empty() {
+            self.l_single = vec![0.0; self.symbolic.len_val()];
+        }
+        self.a_single.clear();
+        self.a_single.extend(values.iter().map(|&v| v as f32));
+        let ok = factorize(&self.symbolic, self.pattern, &self.a_single, &mut self.l_single, self.par, &mut self.mem);
+        self.valid = if ok { Precision::Single } else { Precision::None };
+        ok
+    }
+}
+
+/// faer's numeric LLᵀ of the lower-triangle `values` into `l`; false if not positive definite.
+fn factorize<T: faer::traits::ComplexField>(
+    symbolic: &SymbolicCholesky<u32>,
+    pattern: SymbolicSparseColMatRef<'_, u32>,
+    values: &[T],
+    l: &mut [T],
+    par: Par,
+    mem: &mut MemBuffer,
+) -> bool {
+    let mat = SparseColMatRef::new(pattern, values);
+    symbolic
+        .factorize_numeric_llt(l, mat, Side::Lower, Default::default(), par, MemStack::new(mem), Default::default())
+        .is_ok()
 }
 
 /// Relative residual (in the preconditioner's norm) at which a conjugate-gradient Newton
@@ -198,26 +258,29 @@ impl NewtonCg {
     }
 }
 
-/// Solve H·p = −g by conjugate gradients ([`cg::pcg`]) preconditioned with the last
-/// undamped factorisation M (of an earlier iterate's Hessian) within
-/// [`CG_MAX_ITERATIONS`], until the residual r has rᵀM⁻¹r ≤ `CG_TOL`²·gᵀM⁻¹g, or ≤
-/// min(that, `tight`) once gᵀM⁻¹g is below `tight_below` (near the optimum, where the
-/// caller's stop tests may pass). `Err` if H shows a direction of non-positive curvature
-/// or the residual does not fall that far in time: then the caller factors H itself.
-/// Either way, the iterations it took.
+/// Solve (H + shift·I)·p = −g by conjugate gradients ([`cg::pcg`]) preconditioned with the
+/// last factorisation M (of an earlier iterate's Hessian, or of this one in single
+/// precision) within `max_iterations`, until the residual r has rᵀM⁻¹r ≤
+/// `CG_TOL`²·gᵀM⁻¹g, or ≤ min(that, `tight`) once gᵀM⁻¹g is below `tight_below` (near the
+/// optimum, where the caller's stop tests may pass). `Err` if H shows a direction of
+/// non-positive curvature or the residual does not fall that far in time: then the caller
+/// factors H itself in double precision. Either way, the iterations it took.
 ///
 /// `Ok((k, exact))`: `exact` says the caller's stop tests may read this step. The
 /// decrement −gᵀp of CG is a lower bound of the exact gᵀH⁻¹g, short by ‖p − p*‖²_H =
 /// rᵀH⁻¹r; with M ≈ H that is ≈ rᵀM⁻¹r ≤ `tight`. M ≈ H along g is checked: −gᵀp within
 /// a factor 2 of gᵀM⁻¹g (a stale M stiffer than H, which would hide a decrement, fails it).
+#[allow(clippy::too_many_arguments)]
 fn newton_cg(
     factor: &mut Factor,
     pattern: &HessianPattern,
     values: &[f64],
+    shift: f64,
     g: &[f64],
     p: &mut [f64],
     ncg: &mut NewtonCg,
     (tight_below, tight): (f64, f64),
+    max_iterations: usize,
 ) -> Result<(usize, bool), usize> {
     let done = |rz0: f64, rz: f64, _: f64| {
         rz <= if rz0 <= tight_below { (CG_TOL * CG_TOL * rz0).min(tight) } else { CG_TOL * CG_TOL * rz0 }
@@ -226,10 +289,25 @@ fn newton_cg(
         z.copy_from_slice(r);
         factor.apply(z);
     };
-    let out = ncg.solve(pattern, values, 0.0, g, p, &mut precond, &done, CG_MAX_ITERATIONS)?;
+    let out = ncg.solve(pattern, values, shift, g, p, &mut precond, &done, max_iterations)?;
     let decrement = -dot(g, p);
     Ok((out.iterations, out.rz0 <= tight_below && decrement >= 0.5 * out.rz0 && decrement <= 2.0 * out.rz0))
 }
+
+/// Levels whose space-time factorisation needs at least this many multiply-adds
+/// ([`ordering::cholesky_flops`]) factor in single precision and solve each Newton step by
+/// CG preconditioned with that factor ([`NewtonSettings::single_precision_flops`]).
+/// Measured with `examples/factor_precision.rs`: from 2e7 flops up (the gymnast at 16
+/// steps to the 3D shells at 64) single precision factored 1.3–1.8× and solved 1.3–2.8×
+/// faster; below, both take under a millisecond and the CG iteration a step then needs
+/// (one product with H) eats the gain. Whole solves (`scripts/bench-solve.py`): gymnast
+/// −10 %, vase −15 %, heads −28 %, swirl64 −18 %, the iterations unchanged.
+pub const SINGLE_PRECISION_FLOPS: f64 = 3.0e7;
+
+/// CG iterations a step preconditioned by its own single-precision factor may take before
+/// the level falls back to double-precision factors (the single factor then is too far
+/// from H: an ill-conditioned Hessian).
+const SINGLE_MAX_ITERATIONS: usize = 30;
 
 /// The ratio of the space-time factorisation's multiply-adds ([`ordering::cholesky_flops`]
 /// of the chosen ordering) to the free frames × one frame's spatial block factor entries
@@ -314,6 +392,10 @@ pub struct NewtonSettings {
     /// spatial block factor entry solve by multigrid-in-time PCG ([`TIME_GRID_FLOPS_RATIO`];
     /// 0: every level, ∞: none).
     pub time_grid_flops_ratio: f64,
+    /// Levels whose factorisation needs at least this many multiply-adds factor in single
+    /// precision, as the CG preconditioner of each step ([`SINGLE_PRECISION_FLOPS`]; 0:
+    /// every direct level, ∞: none).
+    pub single_precision_flops: f64,
     /// Threads for the factorisations and solves (faer over rayon): 1 is single-threaded
     /// (the default, and the only choice without the crate's `threads` feature), 0 all cores.
     pub threads: usize,
@@ -327,6 +409,7 @@ impl Default for NewtonSettings {
             atol: 1e-300,
             threads: 1,
             time_grid_flops_ratio: TIME_GRID_FLOPS_RATIO,
+            single_precision_flops: SINGLE_PRECISION_FLOPS,
         }
     }
 }
@@ -386,6 +469,8 @@ pub fn minimize(
     let mut mu_reg = 0.0f64;
     let mut factor_undamped = false;
     let mut ncg = NewtonCg::new(n);
+    // Factor in single precision (a preconditioner) while that works on this level.
+    let mut single = flops >= s.single_precision_flops;
     let mut last = (f64::INFINITY, f64::INFINITY);
     for it in 0..s.max_iterations {
         let e = obj.hessian(pattern, &x, &mut g, &mut values)?;
@@ -420,7 +505,8 @@ pub fn minimize(
         let mut accepted = false;
         // With the model trusted (μ = 0), first try conjugate gradients preconditioned by
         // the last factorisation; a failure costs at most half a factorisation's work.
-        let mut try_cg = mu_reg == 0.0 && factor_undamped && matches!(&inner, Inner::Direct(f) if f.valid);
+        let mut try_cg =
+            mu_reg == 0.0 && factor_undamped && matches!(&inner, Inner::Direct(f) if f.valid != Precision::None);
         // Below √rtol·U the stop after a full step may apply: solve to 1 % of rtol·U.
         let tight = (s.rtol.sqrt() * e.abs(), 1e-2 * (s.rtol * e.abs()).max(s.atol));
         for _attempt in 0..40 {
@@ -440,7 +526,7 @@ pub fn minimize(
                     }
                 }
             } else if let (true, Inner::Direct(factor)) = (by_cg, &mut inner) {
-                match newton_cg(factor, pattern, &values, &g, &mut p, &mut ncg, tight) {
+                match newton_cg(factor, pattern, &values, 0.0, &g, &mut p, &mut ncg, tight, CG_MAX_ITERATIONS) {
                     Ok((k, cg_exact)) => {
                         stats.cg_iterations += k;
                         exact = cg_exact;
@@ -458,16 +544,38 @@ pub fn minimize(
                     }
                 }
                 stats.factorizations += 1;
-                for i in 0..n {
-                    p[i] = -g[i];
-                }
-                exact = true;
                 let Inner::Direct(factor) = &mut inner else { unreachable!("the time grid is handled above") };
-                if !factor.solve(&shifted, &mut p) {
-                    mu_reg = (mu_reg * 10.0).max(MU_MIN);
-                    continue;
+                if single {
+                    if !factor.factor_single(&shifted) {
+                        mu_reg = (mu_reg * 10.0).max(MU_MIN);
+                        continue;
+                    }
+                    factor_undamped = mu_reg == 0.0;
+                    let shift = mu_reg * scale;
+                    match newton_cg(factor, pattern, &values, shift, &g, &mut p, &mut ncg, tight, SINGLE_MAX_ITERATIONS)
+                    {
+                        Ok((k, cg_exact)) => {
+                            stats.cg_iterations += k;
+                            exact = cg_exact;
+                        }
+                        Err(k) => {
+                            // Single precision does not serve this level's Hessians.
+                            stats.cg_iterations += k;
+                            single = false;
+                            continue;
+                        }
+                    }
+                } else {
+                    for i in 0..n {
+                        p[i] = -g[i];
+                    }
+                    exact = true;
+                    if !factor.solve(&shifted, &mut p) {
+                        mu_reg = (mu_reg * 10.0).max(MU_MIN);
+                        continue;
+                    }
+                    factor_undamped = mu_reg == 0.0;
                 }
-                factor_undamped = mu_reg == 0.0;
             }
             let slope = dot(&g, &p);
             if !slope.is_finite() || slope >= 0.0 {

@@ -338,6 +338,31 @@ pub fn cholesky_flops(symbolic: &SymbolicCholesky<u32>) -> f64 {
     }
 }
 
+/// The mean width of the supernodes a factorisation's multiply-adds fall in, weighted by
+/// those multiply-adds ([`cholesky_flops`]): the size of its dense kernels. 1 for a
+/// simplicial analysis.
+pub fn flop_weighted_supernode_width(symbolic: &SymbolicCholesky<u32>) -> f64 {
+    match symbolic.raw() {
+        SymbolicCholeskyRaw::Supernodal(s) => {
+            let (begin, end, rows) = (s.supernode_begin(), s.supernode_end(), s.col_ptr_for_row_idx());
+            let (mut weighted, mut total) = (0.0, 0.0);
+            for k in 0..s.n_supernodes() {
+                let width = (end[k] - begin[k]) as f64;
+                let below = (rows[k + 1] - rows[k]) as f64;
+                let flops = (0..width as usize).map(|j| (width - j as f64 + below).powi(2)).sum::<f64>();
+                weighted += flops * width;
+                total += flops;
+            }
+            if total > 0.0 {
+                weighted / total
+            } else {
+                1.0
+            }
+        }
+        SymbolicCholeskyRaw::Simplicial(_) => 1.0,
+    }
+}
+
 /// A symbolic analysis with the ordering it was given, and every candidate's flops.
 pub struct Analysis {
     pub symbolic: SymbolicCholesky<u32>,
