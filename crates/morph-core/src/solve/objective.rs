@@ -79,21 +79,25 @@ pub fn dot(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
-/// y = (H + shift·I) x for the lower-triangle CSC matrix (`col_ptr`, `row_idx`, `values`).
+/// y = (H + shift·I) x for the lower-triangle CSC matrix (`col_ptr`, `row_idx`, `values`)
+/// whose every column holds its diagonal entry first (as the Hessian patterns and the
+/// multigrid-in-time blocks do): the off-diagonal loop then needs no test per entry.
 pub fn sym_matvec(col_ptr: &[u32], row_idx: &[u32], values: &[f64], shift: f64, x: &[f64], y: &mut [f64]) {
     for (yi, xi) in y.iter_mut().zip(x) {
         *yi = shift * xi;
     }
     for c in 0..x.len() {
         let (a, b) = (col_ptr[c] as usize, col_ptr[c + 1] as usize);
+        if a == b {
+            continue;
+        }
+        debug_assert_eq!(row_idx[a] as usize, c, "column {c} does not start with its diagonal");
         let xc = x[c];
-        let mut acc = 0.0;
-        for k in a..b {
-            let i = row_idx[k] as usize;
-            y[i] += values[k] * xc;
-            if i != c {
-                acc += values[k] * x[i];
-            }
+        let mut acc = values[a] * xc;
+        for (&i, &v) in row_idx[a + 1..b].iter().zip(&values[a + 1..b]) {
+            let i = i as usize;
+            y[i] += v * xc;
+            acc += v * x[i];
         }
         y[c] += acc;
     }
