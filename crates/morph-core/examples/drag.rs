@@ -36,8 +36,8 @@ fn main() {
         sol = solve(&problem, &opts, &mut |_| true).expect("a re-solve");
         let l = &sol.report.levels[0];
         println!(
-            "move {m:2}: {:7.2} ms, {} iterations, {} factorisations, {} CG iterations",
-            sol.report.total_ms, l.iterations, l.factorizations, l.cg_iterations
+            "move {m:2}: {:7.2} ms ({:.2} in Newton), {} iterations, {} factorisations, {} CG iterations",
+            sol.report.total_ms, l.time_ms, l.iterations, l.factorizations, l.cg_iterations
         );
         times.push(sol.report.total_ms);
     }

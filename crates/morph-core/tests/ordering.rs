@@ -54,3 +54,24 @@ fn space_time_orderings_beat_amd_on_the_reference_cases() {
     assert_eq!(which, "dissection");
     assert!(chosen < 0.8 * amd);
 }
+
+/// What the ladder relies on when it keeps the time grid for the levels above one that
+/// chose it (without analysing them): the chosen ordering's flops per free frame do not
+/// fall as the ladder doubles the steps, on the reference and scale cases.
+#[test]
+fn flops_per_free_frame_grow_up_the_ladder() {
+    for name in ["bar-arch", "gymnast-ab", "gymnast-abc", "bar-rot90", "scale/swirl64"] {
+        let per_frame: Vec<f64> = [2, 4, 8, 16, 32, 64]
+            .iter()
+            .map(|&steps| {
+                let p = common::load_case(name);
+                let free_frames = (frame_count(p.keys.len(), steps) - p.keys.len()) as f64;
+                compare(name, steps).1 / free_frames
+            })
+            .collect();
+        eprintln!("{name}: flops per free frame {per_frame:.3?}");
+        for w in per_frame.windows(2) {
+            assert!(w[1] >= w[0], "{name}: {per_frame:.3?}");
+        }
+    }
+}

@@ -476,6 +476,11 @@ fn run_levels(
             return Err(if user_cancelled { MorphError::Cancelled } else { failure(&mut obj, pattern.as_ref(), s) });
         };
         path.coords = obj.coords;
+        if stats.time_grid {
+            // A level with more frames needs at least as many flops per frame (fill grows
+            // with the frame count), so it takes the time grid too: skip its analysis.
+            newton_settings.time_grid_flops_ratio = 0.0;
+        }
         reports.push(LevelReport {
             steps: s,
             frames,

@@ -380,6 +380,8 @@ pub struct NewtonStats {
     /// Conjugate-gradient iterations (each: two triangular solves and one product with H;
     /// on a multigrid-in-time level, one V-cycle and one product with H).
     pub cg_iterations: usize,
+    /// Whether the level solved its steps by multigrid in time (else the direct factor).
+    pub time_grid: bool,
 }
 
 /// Newton settings.
@@ -443,24 +445,29 @@ pub fn minimize(
         return Some(LevelOutcome { iterations: 0, energy: e, gradient_norm: 0.0, stop: StopReason::NoUnknowns });
     }
     let nnz = pattern.row_idx.len();
-    let symbolic = analysis(pattern, obj.fm.per_frame)?;
-    let flops = ordering::cholesky_flops(&symbolic);
     let pf = obj.fm.per_frame;
     let (cp, ri) = (&pattern.col_ptr, &pattern.row_idx);
-    let block_work = |entries: usize| (n / pf) as f64 * entries as f64;
-    let time_grid = (s.time_grid_flops_ratio == 0.0
-        || timegrid::block_factor_entries(pf, cp, ri)
-            .is_some_and(|e| flops >= s.time_grid_flops_ratio * block_work(e)))
-    .then(|| TimeGrid::new(n, pf, cp, ri))
-    .flatten();
-    let mut inner = match time_grid {
-        Some(tg) => {
-            // The space-time analysis is not needed further: free it now.
-            drop(symbolic);
-            Inner::TimeGrid(Box::new(tg))
+    // The time grid forced (ratio 0) needs no space-time analysis; else the analysis's
+    // flops decide, against the work of the time grid's block factors.
+    let forced = s.time_grid_flops_ratio == 0.0;
+    let (mut inner, flops) = match forced.then(|| TimeGrid::new(n, pf, cp, ri)).flatten() {
+        Some(tg) => (Inner::TimeGrid(Box::new(tg)), f64::INFINITY),
+        None => {
+            let symbolic = analysis(pattern, pf)?;
+            let flops = ordering::cholesky_flops(&symbolic);
+            let block_work = |entries: usize| (n / pf) as f64 * entries as f64;
+            let time_grid = timegrid::block_factor_entries(pf, cp, ri)
+                .is_some_and(|e| flops >= s.time_grid_flops_ratio * block_work(e))
+                .then(|| TimeGrid::new(n, pf, cp, ri))
+                .flatten();
+            match time_grid {
+                // The space-time analysis is not needed further: it is dropped here.
+                Some(tg) => (Inner::TimeGrid(Box::new(tg)), flops),
+                None => (Inner::Direct(Factor::new(pattern, symbolic, parallelism(s.threads))?), flops),
+            }
         }
-        None => Inner::Direct(Factor::new(pattern, symbolic, parallelism(s.threads))?),
     };
+    stats.time_grid = matches!(inner, Inner::TimeGrid(_));
     let mut g = vec![0.0; n];
     let mut values = vec![0.0; nnz];
     let mut shifted = vec![0.0; nnz];
@@ -470,7 +477,7 @@ pub fn minimize(
     let mut factor_undamped = false;
     let mut ncg = NewtonCg::new(n);
     // Factor in single precision (a preconditioner) while that works on this level.
-    let mut single = flops >= s.single_precision_flops;
+    let mut single = matches!(inner, Inner::Direct(_)) && flops >= s.single_precision_flops;
     let mut last = (f64::INFINITY, f64::INFINITY);
     for it in 0..s.max_iterations {
         let e = obj.hessian(pattern, &x, &mut g, &mut values)?;
