@@ -19,10 +19,11 @@
 //!
 //! with the 3D Lamé pair. Its gradient in (A, J) is analytic, ∂φ/∂A = det J · s J⁻ᵀ and
 //! ∂φ/∂J = det J (ψ J⁻ᵀ − Hᵀ s J⁻ᵀ) with H = A J⁻¹, s = ∂ψ/∂ε = 2λ tr ε I + 4μ ε; the
-//! Hessian differentiates that gradient with [`Dual`] numbers. Both are exact and include
-//! ∂K/∂X through J.
+//! Hessian is [`super::density::phi_grad_hess`], written through ψ's structure. Both are
+//! exact and include ∂K/∂X through J.
 
-use super::dual::{Dual, Scalar};
+use super::density::phi_grad_hess;
+use super::dual::Scalar;
 use crate::quad::{shape_derivatives, shape_functions, GAUSS_ABSCISSA, GAUSS_POINTS};
 
 /// Coordinates per node: position (3) and director (3).
@@ -142,9 +143,10 @@ pub fn mid_surface_area(x: &[f64]) -> f64 {
 }
 
 /// φ(A, J) = det J · ψ(sym(A J⁻¹)) and, when `grad` is given, its gradient
-/// (∂φ/∂A, ∂φ/∂J), both row-major 3×3. The caller checks det J > 0.
+/// (∂φ/∂A, ∂φ/∂J), both row-major 3×3. The caller checks det J > 0. Generic so that
+/// [`super::dual::Dual`] numbers differentiate it in the density's tests.
 #[inline]
-fn phi<T: Scalar>(a: &[T; 9], j: &[T; 9], lam: f64, mu: f64, grad: Option<&mut [T; 18]>) -> T {
+pub(super) fn phi<T: Scalar>(a: &[T; 9], j: &[T; 9], lam: f64, mu: f64, grad: Option<&mut [T; 18]>) -> T {
     let det = det3(j);
     let adj = adj3(j);
     let inv_det = T::cst(1.0) / det;
@@ -271,18 +273,16 @@ pub fn step_energy_derivatives(
     let mut gux = [0.0; N];
     let mut hux = [0.0; N * N];
     let mut e = 0.0;
+    let mut gphi = [0.0; 18];
+    let mut hphi = [0.0; 18 * 18];
     for [xi, eta, zeta] in gauss_points() {
         let GaussPoint { g, j, a } = gauss_kinematics(x_prev, &u, xi, eta, zeta)?;
-        let ad: [Dual<18>; 9] = std::array::from_fn(|i| Dual::var(a[i], i));
-        let jd: [Dual<18>; 9] = std::array::from_fn(|i| Dual::var(j[i], 9 + i));
-        let mut gd = [Dual::<18>::cst(0.0); 18];
-        e += phi(&ad, &jd, lam, mu, Some(&mut gd)).v;
-        let gphi: [f64; 18] = gd.map(|d| d.v);
+        e += phi_grad_hess(&a, &j, lam, mu, &mut gphi, &mut hphi);
         accumulate_gradient(&gphi, &g, &mut gux);
         // hφ[r][c], r, c = 9p + 3k + l; t[r][(q, w, m)] = Σ_n hφ[r][9q + 3m + n] G_w,n.
         let mut t = [[0.0; N]; 18];
         for (r, tr) in t.iter_mut().enumerate() {
-            let hr = &gd[r].d;
+            let hr = &hphi[18 * r..18 * r + 18];
             for q in 0..2 {
                 for (w, gw) in g.iter().enumerate() {
                     for m in 0..3 {

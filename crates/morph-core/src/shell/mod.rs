@@ -1,8 +1,10 @@
 //! The paper's surface element for 3D morphing (§4.3–4.4, Eq. 10–11): a continuum-based
 //! shell after Parisch (1995). Each surface node carries a mid-surface position x and a
 //! thickness vector (director) d; the element is the trilinear brick whose top and bottom
-//! nodes are x ± d. [`element`] holds the kernels (Eq. 10–11 and the step energy).
+//! nodes are x ± d. [`element`] holds the kernels (Eq. 10–11 and the step energy), [`density`] the
+//! Gauss-point density's exact Hessian.
 
+pub mod density;
 pub mod dual;
 pub mod element;
 
