@@ -46,7 +46,7 @@ fn e_cross(p: usize, z: [f64; 3]) -> [f64; 3] {
 /// φ(A, J) = det J · ψ(sym(A J⁻¹)), ψ(ε) = λ (tr ε)² + 2μ |ε|², with its gradient (18:
 /// ∂/∂A then ∂/∂J, each row-major) and Hessian (18×18 row-major, symmetric). The caller
 /// checks det J > 0.
-#[inline]
+#[inline(never)]
 pub fn phi_grad_hess(
     a: &[f64; 9],
     j: &[f64; 9],
@@ -102,16 +102,15 @@ pub fn phi_grad_hess(
     }
 
     // δM for the J variables (rows e_p × zᵢ_q) and C δM for all 18.
-    let mut dm = [[0.0; 9]; 9];
-    for qq in 0..3 {
+    let z: [[[f64; 3]; 3]; 3] = std::array::from_fn(|qq| {
         let (q1, q2) = ((qq + 1) % 3, (qq + 2) % 3);
-        for (i, ai) in ar.iter().enumerate() {
-            let z: [f64; 3] = std::array::from_fn(|k| ai[q2] * c[q1][k] - ai[q1] * c[q2][k]);
-            for pp in 0..3 {
-                dm[3 * pp + qq][3 * i..3 * i + 3].copy_from_slice(&e_cross(pp, z));
-            }
-        }
-    }
+        std::array::from_fn(|i| std::array::from_fn(|k| ar[i][q2] * c[q1][k] - ar[i][q1] * c[q2][k]))
+    });
+    let dm: [[f64; 9]; 9] = std::array::from_fn(|v| {
+        let (pp, qq) = (v / 3, v % 3);
+        let rows = z[qq].map(|zi| e_cross(pp, zi));
+        std::array::from_fn(|k| rows[k / 3][k % 3])
+    });
     let (l2, m2) = (2.0 * lam, 2.0 * mu);
     let c_of = |x: &[f64; 9]| -> [f64; 9] {
         let t = l2 * (x[0] + x[4] + x[8]);
@@ -120,20 +119,18 @@ pub fn phi_grad_hess(
             m2 * (x[k] + x[3 * s + r]) + if r == s { t } else { 0.0 }
         })
     };
-    let mut n = [[0.0; 9]; 18];
-    for i in 0..3 {
-        for jj in 0..3 {
-            let mut x = [0.0; 9];
-            x[3 * i..3 * i + 3].copy_from_slice(&b[jj]);
-            n[3 * i + jj] = c_of(&x);
+    let n: [[f64; 9]; 18] = std::array::from_fn(|v| {
+        if v < 9 {
+            let (i, jj) = (v / 3, v % 3);
+            c_of(&std::array::from_fn(|k| if k / 3 == i { b[jj][k % 3] } else { 0.0 }))
+        } else {
+            c_of(&dm[v - 9])
         }
-    }
-    for v in 0..9 {
-        n[9 + v] = c_of(&dm[v]);
-    }
+    });
 
-    // Upper triangle of ∇²q − (q/d) ∇²d. Rows in A: δM has the single row i = bⱼ.
-    let mut h = [0.0; 324];
+    // Upper triangle of ∇²q − (q/d) ∇²d, built in place in `hess`. Rows in A: δM has the
+    // single row i = bⱼ.
+    let h = hess;
     for i in 0..3 {
         for jj in 0..3 {
             let r = 3 * i + jj;
@@ -176,8 +173,8 @@ pub fn phi_grad_hess(
     for r in 0..18 {
         for col in r..18 {
             let v = (h[18 * r + col] - grad[r] * gd[col] - gd[r] * grad[col]) * dinv;
-            hess[18 * r + col] = v;
-            hess[18 * col + r] = v;
+            h[18 * r + col] = v;
+            h[18 * col + r] = v;
         }
     }
     qd

@@ -260,6 +260,16 @@ pub fn step_energy_gradient(x_prev: &[f64], x_cur: &[f64], lam: f64, mu: f64, gr
 
 /// Step energy with its exact gradient (48) and Hessian (48×48 row-major, symmetric) in
 /// (x_prev, x_cur). `None` if det J ≤ 0 at a Gauss point of x_prev.
+///
+/// The (A, J) Hessians hφ± of the two Gauss points ζ = ±g over each (ξ, η) are chained
+/// through G together: a director's G is G⁰ ± g G¹ with G⁰ = (0, 0, Nₐ) and
+/// G¹ = (∂Nₐ/∂ξ, ∂Nₐ/∂η, 0), a position's G⁰ = (∂Nₐ/∂ξ, ∂Nₐ/∂η, 0) has no G¹, so
+///
+///   Σ± 𝒢±ᵀ hφ± 𝒢± = [𝒢⁰; g𝒢¹]ᵀ [[S, D], [D, S]] [𝒢⁰; g𝒢¹],  S = hφ₊ + hφ₋, D = hφ₊ − hφ₋,
+///
+/// where g𝒢¹ keeps only its 12 non-zero rows (l < 2). Each (u, X) coordinate then meets 2
+/// (position) or 3 (director) rows of the stacked map instead of 4 or 6, which halves the
+/// outer product; only its upper triangle is formed, mirrored at the end.
 pub fn step_energy_derivatives(
     x_prev: &[f64],
     x_cur: &[f64],
@@ -269,44 +279,74 @@ pub fn step_energy_derivatives(
     hess: &mut [f64],
 ) -> Option<f64> {
     const N: usize = 2 * DOFS;
+    /// Rows of the stacked map: 9p + 3k + l for 𝒢⁰, 18 + 6p + 2k + l (l < 2) for g𝒢¹.
+    const R: usize = 30;
+    let zg = GAUSS_ABSCISSA;
     let u = displacement(x_prev, x_cur);
     let mut gux = [0.0; N];
     let mut hux = [0.0; N * N];
     let mut e = 0.0;
     let mut gphi = [0.0; 18];
-    let mut hphi = [0.0; 18 * 18];
-    for [xi, eta, zeta] in gauss_points() {
-        let GaussPoint { g, j, a } = gauss_kinematics(x_prev, &u, xi, eta, zeta)?;
-        e += phi_grad_hess(&a, &j, lam, mu, &mut gphi, &mut hphi);
-        accumulate_gradient(&gphi, &g, &mut gux);
-        // hφ[r][c], r, c = 9p + 3k + l; t[r][(q, w, m)] = Σ_n hφ[r][9q + 3m + n] G_w,n.
-        let mut t = [[0.0; N]; 18];
+    let mut hp = [0.0; 18 * 18];
+    let mut hm = [0.0; 18 * 18];
+    let mut t = [[0.0; N]; R];
+    for &[xi, eta] in &GAUSS_POINTS {
+        for (zeta, h) in [(-zg, &mut hm), (zg, &mut hp)] {
+            let GaussPoint { g, j, a } = gauss_kinematics(x_prev, &u, xi, eta, zeta)?;
+            e += phi_grad_hess(&a, &j, lam, mu, &mut gphi, h);
+            accumulate_gradient(&gphi, &g, &mut gux);
+        }
+        let sum: [f64; 18 * 18] = std::array::from_fn(|i| hp[i] + hm[i]);
+        let dif: [f64; 18 * 18] = std::array::from_fn(|i| hp[i] - hm[i]);
+        let n = shape_functions(xi, eta);
+        let gn = shape_derivatives(xi, eta);
+        let gz = gn.map(|[x, y]| [zg * x, zg * y]);
+        // t[r][(q, w, m)] = Σ_s K[r][s] 𝒢[s][(q, w, m)], K = [[S, D], [D, S]].
         for (r, tr) in t.iter_mut().enumerate() {
-            let hr = &hphi[18 * r..18 * r + 18];
+            let (r0, first) =
+                if r < 18 { (r, true) } else { (9 * ((r - 18) / 6) + 3 * ((r - 18) % 6 / 2) + r % 2, false) };
+            let (k0, k1) = if first { (&sum, &dif) } else { (&dif, &sum) };
+            let (a0, a1) = (&k0[18 * r0..18 * r0 + 18], &k1[18 * r0..18 * r0 + 18]);
             for q in 0..2 {
-                for (w, gw) in g.iter().enumerate() {
+                for a in 0..4 {
                     for m in 0..3 {
                         let c = 9 * q + 3 * m;
-                        tr[DOFS * q + 3 * w + m] = hr[c] * gw[0] + hr[c + 1] * gw[1] + hr[c + 2] * gw[2];
+                        let col = DOFS * q + 6 * a + m;
+                        tr[col] = a0[c] * gn[a][0] + a0[c + 1] * gn[a][1];
+                        tr[col + 3] = a0[c + 2] * n[a] + a1[c] * gz[a][0] + a1[c + 1] * gz[a][1];
                     }
                 }
             }
         }
+        // hux[row][c] += Σ_r 𝒢[r][row] t[r][c] for c ≥ row = (p, v, k).
         for p in 0..2 {
-            for (v, gv) in g.iter().enumerate() {
+            for a in 0..4 {
                 for k in 0..3 {
-                    let row = DOFS * p + 3 * v + k;
-                    let r0 = 9 * p + 3 * k;
-                    let (t0, t1, t2) = (&t[r0], &t[r0 + 1], &t[r0 + 2]);
-                    let out = &mut hux[row * N..(row + 1) * N];
-                    for c in 0..N {
-                        out[c] += gv[0] * t0[c] + gv[1] * t1[c] + gv[2] * t2[c];
+                    let (r0, r1) = (9 * p + 3 * k, 18 + 6 * p + 2 * k);
+                    let row = DOFS * p + 6 * a + k;
+                    let (t0, t1) = (&t[r0][row..], &t[r0 + 1][row..]);
+                    let out = &mut hux[row * N + row..(row + 1) * N];
+                    let (g0, g1) = (gn[a][0], gn[a][1]);
+                    for ((o, x), y) in out.iter_mut().zip(t0).zip(t1) {
+                        *o += g0 * x + g1 * y;
+                    }
+                    let row = row + 3;
+                    let (t0, t1, t2) = (&t[r0 + 2][row..], &t[r1][row..], &t[r1 + 1][row..]);
+                    let out = &mut hux[row * N + row..(row + 1) * N];
+                    let (g0, g1, g2) = (n[a], gz[a][0], gz[a][1]);
+                    for (((o, x), y), z) in out.iter_mut().zip(t0).zip(t1).zip(t2) {
+                        *o += g0 * x + g1 * y + g2 * z;
                     }
                 }
             }
         }
     }
     to_prev_cur(&gux, grad);
+    for r in 1..N {
+        for c in 0..r {
+            hux[r * N + c] = hux[c * N + r];
+        }
+    }
     for r in 0..DOFS {
         for c in 0..DOFS {
             let uu = hux[r * N + c];
@@ -320,4 +360,90 @@ pub fn step_energy_derivatives(
         }
     }
     Some(e)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::dual::{Dual, Scalar};
+    use super::*;
+    use proptest::prelude::*;
+
+    /// Energy, gradient and Hessian by dual numbers through φ and the chain rule written
+    /// out entry by entry: ∂A/∂x_cur = G, ∂A/∂x_prev = −G, ∂J/∂x_prev = G.
+    fn reference(x_prev: &[f64], x_cur: &[f64], lam: f64, mu: f64) -> (f64, Vec<f64>, Vec<f64>) {
+        const N: usize = 2 * DOFS;
+        let u = displacement(x_prev, x_cur);
+        let (mut e, mut grad, mut hess) = (0.0, vec![0.0; N], vec![0.0; N * N]);
+        for [xi, eta, zeta] in gauss_points() {
+            let GaussPoint { g, j, a } = gauss_kinematics(x_prev, &u, xi, eta, zeta).unwrap();
+            let ad: [Dual<18>; 9] = std::array::from_fn(|i| Dual::var(a[i], i));
+            let jd: [Dual<18>; 9] = std::array::from_fn(|i| Dual::var(j[i], 9 + i));
+            let mut gd = [Dual::<18>::cst(0.0); 18];
+            e += phi(&ad, &jd, lam, mu, Some(&mut gd)).v;
+            let dv: Vec<[f64; 18]> = (0..N)
+                .map(|i| {
+                    let (cur, v, k) = (i >= DOFS, (i % DOFS) / 3, i % 3);
+                    let mut out = [0.0; 18];
+                    for l in 0..3 {
+                        out[3 * k + l] = if cur { g[v][l] } else { -g[v][l] };
+                        out[9 + 3 * k + l] = if cur { 0.0 } else { g[v][l] };
+                    }
+                    out
+                })
+                .collect();
+            for r in 0..N {
+                grad[r] += (0..18).map(|s| gd[s].v * dv[r][s]).sum::<f64>();
+                for c in 0..N {
+                    let mut h = 0.0;
+                    for s in 0..18 {
+                        for t in 0..18 {
+                            h += dv[r][s] * gd[s].d[t] * dv[c][t];
+                        }
+                    }
+                    hess[r * N + c] += h;
+                }
+            }
+        }
+        (e, grad, hess)
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(24))]
+
+        /// A jittered curved element with tilted directors, turned by an arbitrary rotation.
+        #[test]
+        fn derivatives_match_the_dual_number_chain_rule(
+            r in prop::collection::vec(-1.0f64..1.0, 48),
+            axis in prop::array::uniform3(-1.0f64..1.0),
+            theta in -3.1f64..3.1,
+        ) {
+            let n = (axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]).sqrt();
+            prop_assume!(n > 1e-2);
+            let k = axis.map(|v| v / n);
+            let (c, s) = (theta.cos(), theta.sin());
+            let rot = |v: [f64; 3]| {
+                let kv = k[0] * v[0] + k[1] * v[1] + k[2] * v[2];
+                let cr = [k[1] * v[2] - k[2] * v[1], k[2] * v[0] - k[0] * v[2], k[0] * v[1] - k[1] * v[0]];
+                [0, 1, 2].map(|i| v[i] * c + cr[i] * s + k[i] * kv * (1.0 - c))
+            };
+            let mut xp = [0.0; DOFS];
+            for (a, [px, py]) in [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]].into_iter().enumerate() {
+                let q = &r[6 * a..6 * a + 6];
+                xp[6 * a..6 * a + 3].copy_from_slice(&rot([px + 0.3 * q[0], py + 0.3 * q[1], 0.4 * q[2]]));
+                xp[6 * a + 3..6 * a + 6].copy_from_slice(&rot([0.05 * q[3], 0.05 * q[4], 0.1 + 0.04 * q[5]]));
+            }
+            prop_assume!(min_gauss_det(&xp) > 1e-3);
+            let xc: Vec<f64> = xp.iter().zip(&r[24..]).map(|(a, b)| a + 0.2 * b).collect();
+            let (mut g, mut h) = ([0.0; 2 * DOFS], vec![0.0; 4 * DOFS * DOFS]);
+            let e = step_energy_derivatives(&xp, &xc, 1.1, 0.7, &mut g, &mut h).unwrap();
+            let (e0, g0, h0) = reference(&xp, &xc, 1.1, 0.7);
+            let err = |x: &[f64], y: &[f64]| {
+                let scale = y.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+                x.iter().zip(y).fold(0.0f64, |m, (u, v)| m.max((u - v).abs())) / scale
+            };
+            prop_assert!((e - e0).abs() <= 1e-12 * e0.abs());
+            prop_assert!(err(&g, &g0) <= 1e-10, "gradient: {}", err(&g, &g0));
+            prop_assert!(err(&h, &h0) <= 1e-10, "Hessian: {}", err(&h, &h0));
+        }
+    }
 }
