@@ -242,6 +242,31 @@ fn to_prev_cur(gux: &[f64; 2 * DOFS], grad: &mut [f64]) {
     }
 }
 
+/// hp + sign · hm, an (A, J) Hessian (18×18), in (α, β) = (G x_prev, G x_cur): A = β − α
+/// and J = α, so H_αα = H_AA − H_AJ − H_JA + H_JJ, H_αβ = H_JA − H_AA, H_βα = H_AJ − H_AA,
+/// H_ββ = H_AA.
+#[inline]
+fn to_prev_cur_hessian(hp: &[f64; 18 * 18], hm: &[f64; 18 * 18], sign: f64) -> [f64; 18 * 18] {
+    let mut out = [0.0; 18 * 18];
+    for r in 0..9 {
+        let (a, j) = (18 * r, 18 * (9 + r));
+        let (pa, pj, ma, mj) = (&hp[a..a + 18], &hp[j..j + 18], &hm[a..a + 18], &hm[j..j + 18]);
+        let (oa, oj) = out.split_at_mut(j);
+        let (oa, oj) = (&mut oa[a..a + 18], &mut oj[..18]);
+        for c in 0..9 {
+            let aa = pa[c] + sign * ma[c];
+            let aj = pa[9 + c] + sign * ma[9 + c];
+            let ja = pj[c] + sign * mj[c];
+            let jj = pj[9 + c] + sign * mj[9 + c];
+            oa[c] = aa - aj - ja + jj;
+            oa[9 + c] = ja - aa;
+            oj[c] = aj - aa;
+            oj[9 + c] = aa;
+        }
+    }
+    out
+}
+
 /// Step energy and its exact gradient in (x_prev, x_cur) (`grad`: 48 values, ∂/∂x_prev
 /// first). `None` if det J ≤ 0 at a Gauss point of x_prev.
 pub fn step_energy_gradient(x_prev: &[f64], x_cur: &[f64], lam: f64, mu: f64, grad: &mut [f64]) -> Option<f64> {
@@ -267,9 +292,11 @@ pub fn step_energy_gradient(x_prev: &[f64], x_cur: &[f64], lam: f64, mu: f64, gr
 ///
 ///   Σ± 𝒢±ᵀ hφ± 𝒢± = [𝒢⁰; g𝒢¹]ᵀ [[S, D], [D, S]] [𝒢⁰; g𝒢¹],  S = hφ₊ + hφ₋, D = hφ₊ − hφ₋,
 ///
-/// where g𝒢¹ keeps only its 12 non-zero rows (l < 2). Each (u, X) coordinate then meets 2
+/// where g𝒢¹ keeps only its 12 non-zero rows (l < 2). Each coordinate then meets 2
 /// (position) or 3 (director) rows of the stacked map instead of 4 or 6, which halves the
-/// outer product; only its upper triangle is formed, mirrored at the end.
+/// outer product; only its upper triangle is formed, mirrored at the end. S and D are first
+/// taken from (A, J) to (α, β) = (G x_prev, G x_cur) (A = β − α, J = α), so the product
+/// lands in (x_prev, x_cur) directly.
 pub fn step_energy_derivatives(
     x_prev: &[f64],
     x_cur: &[f64],
@@ -284,7 +311,8 @@ pub fn step_energy_derivatives(
     let zg = GAUSS_ABSCISSA;
     let u = displacement(x_prev, x_cur);
     let mut gux = [0.0; N];
-    let mut hux = [0.0; N * N];
+    let hess = &mut hess[..N * N];
+    hess.fill(0.0);
     let mut e = 0.0;
     let mut gphi = [0.0; 18];
     let mut hp = [0.0; 18 * 18];
@@ -296,8 +324,8 @@ pub fn step_energy_derivatives(
             e += phi_grad_hess(&a, &j, lam, mu, &mut gphi, h);
             accumulate_gradient(&gphi, &g, &mut gux);
         }
-        let sum: [f64; 18 * 18] = std::array::from_fn(|i| hp[i] + hm[i]);
-        let dif: [f64; 18 * 18] = std::array::from_fn(|i| hp[i] - hm[i]);
+        let sum = to_prev_cur_hessian(&hp, &hm, 1.0);
+        let dif = to_prev_cur_hessian(&hp, &hm, -1.0);
         let n = shape_functions(xi, eta);
         let gn = shape_derivatives(xi, eta);
         let gz = gn.map(|[x, y]| [zg * x, zg * y]);
@@ -318,21 +346,21 @@ pub fn step_energy_derivatives(
                 }
             }
         }
-        // hux[row][c] += Σ_r 𝒢[r][row] t[r][c] for c ≥ row = (p, v, k).
+        // hess[row][c] += Σ_r 𝒢[r][row] t[r][c] for c ≥ row = (p, v, k).
         for p in 0..2 {
             for a in 0..4 {
                 for k in 0..3 {
                     let (r0, r1) = (9 * p + 3 * k, 18 + 6 * p + 2 * k);
                     let row = DOFS * p + 6 * a + k;
                     let (t0, t1) = (&t[r0][row..], &t[r0 + 1][row..]);
-                    let out = &mut hux[row * N + row..(row + 1) * N];
+                    let out = &mut hess[row * N + row..(row + 1) * N];
                     let (g0, g1) = (gn[a][0], gn[a][1]);
                     for ((o, x), y) in out.iter_mut().zip(t0).zip(t1) {
                         *o += g0 * x + g1 * y;
                     }
                     let row = row + 3;
                     let (t0, t1, t2) = (&t[r0 + 2][row..], &t[r1][row..], &t[r1 + 1][row..]);
-                    let out = &mut hux[row * N + row..(row + 1) * N];
+                    let out = &mut hess[row * N + row..(row + 1) * N];
                     let (g0, g1, g2) = (n[a], gz[a][0], gz[a][1]);
                     for (((o, x), y), z) in out.iter_mut().zip(t0).zip(t1).zip(t2) {
                         *o += g0 * x + g1 * y + g2 * z;
@@ -344,19 +372,7 @@ pub fn step_energy_derivatives(
     to_prev_cur(&gux, grad);
     for r in 1..N {
         for c in 0..r {
-            hux[r * N + c] = hux[c * N + r];
-        }
-    }
-    for r in 0..DOFS {
-        for c in 0..DOFS {
-            let uu = hux[r * N + c];
-            let ux = hux[r * N + DOFS + c];
-            let xu = hux[(DOFS + r) * N + c];
-            let xx = hux[(DOFS + r) * N + DOFS + c];
-            hess[r * N + c] = uu - ux - xu + xx;
-            hess[r * N + DOFS + c] = xu - uu;
-            hess[(DOFS + r) * N + c] = ux - uu;
-            hess[(DOFS + r) * N + DOFS + c] = uu;
+            hess[r * N + c] = hess[c * N + r];
         }
     }
     Some(e)
