@@ -171,10 +171,14 @@ pub fn phi_grad_hess(
         }
     }
     for r in 0..18 {
-        for col in r..18 {
-            let v = (h[18 * r + col] - grad[r] * gd[col] - gd[r] * grad[col]) * dinv;
-            h[18 * r + col] = v;
-            h[18 * col + r] = v;
+        let (gr, dr) = (grad[r], gd[r]);
+        for ((x, &gc), &dc) in h[18 * r + r..18 * r + 18].iter_mut().zip(&grad[r..]).zip(&gd[r..]) {
+            *x = (*x - gr * dc - dr * gc) * dinv;
+        }
+    }
+    for r in 1..18 {
+        for col in 0..r {
+            h[18 * r + col] = h[18 * col + r];
         }
     }
     qd
