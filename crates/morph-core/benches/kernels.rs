@@ -1,5 +1,5 @@
 //! Micro-benchmarks of the small dense kernels (`cargo bench --bench kernels`): the shell
-//! element's step energy, gradient and exact Hessian (Eq. 10–11, dual numbers), the ARAP
+//! element's step energy, gradient and exact Hessian (Eq. 10–11, `shell/density.rs`), the ARAP
 //! path (2×2 polar decompositions, interpolated maps, the per-frame solves) and the BVH's
 //! ray crossings and closest points. Each figure is printed beside the bar-arch Newton
 //! solve measured in the same run, since absolute times drift here.

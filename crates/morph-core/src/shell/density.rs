@@ -1,12 +1,13 @@
 //! The shell's Gauss-point density φ(A, J) = det J · ψ(sym(A J⁻¹)) with its exact gradient
-//! and Hessian, written through its structure (about a tenth of the instructions of
-//! differentiating the analytic gradient with [`super::dual::Dual`] numbers, against
-//! which it is tested).
+//! and Hessian, written through its structure: about half the instructions of
+//! differentiating the analytic gradient with [`super::dual::Dual`] numbers (6.7 k against
+//! 12.7 k per Gauss point, callgrind), against which it is tested to round-off.
 //!
 //! ψ is a quadratic form, so φ = q / d with q = ψ(sym M), M = A adj J (bilinear in A,
-//! quadratic in J) and d = det J. Write J's columns c₀, c₁, c₂ (indices mod 3): row j of
-//! adj J is bⱼ = cⱼ₊₁ × cⱼ₊₂, which is also ∂d/∂cⱼ, and d = c₀ · b₀. With
-//! P = ∂q/∂M = 2λ tr M I + 4μ sym M and wⱼ = Σᵢ Aᵢⱼ Pᵢ (rows of W = Aᵀ P):
+//! quadratic in J) and d = det J (sym(A J⁻¹) = sym M / d, and ψ is homogeneous of degree 2).
+//! Write J's columns c₀, c₁, c₂ (indices mod 3): row j of adj J is bⱼ = cⱼ₊₁ × cⱼ₊₂, which
+//! is also ∂d/∂cⱼ, and d = c₀ · b₀. With P = ∂q/∂M = 2λ tr M I + 4μ sym M and
+//! wⱼ = Σᵢ Aᵢⱼ Pᵢ (rows of W = Aᵀ P):
 //!
 //!   ∂q/∂Aᵢⱼ = Pᵢ · bⱼ,  ∂q/∂c_q = c_q₊₁ × w_q₊₂ − c_q₊₂ × w_q₊₁,
 //!   ∇²q = Tᵀ C T + ∇²(W : adj J)|_W,
@@ -15,8 +16,8 @@
 //! The directions δM are sparse: ∂M/∂Aᵢⱼ has row i = bⱼ, and ∂M/∂J_pq (component p of c_q)
 //! has row i = e_p × zᵢ_q with zᵢ_q = Aᵢ,q₊₂ c_q₊₁ − Aᵢ,q₊₁ c_q₊₂. The second term is
 //! Pᵢ · ∂bⱼ/∂J_pq in the (Aᵢⱼ, J_pq) entries (cross products c × Pᵢ) and, between columns
-//! cⱼ₊₁ and cⱼ₊₂, the constant-in-c skew block E(wⱼ), E(w)_ps = Σₜ ε_pst wₜ; ∇²d has the
-//! same blocks E(cⱼ). With ∇φ = ∇q/d − q∇d/d²,
+//! cⱼ₊₁ and cⱼ₊₂, the skew block E(wⱼ), E(w)_ps = Σₜ ε_pst wₜ (W : adj J is a sum of triple
+//! products wⱼ · (cⱼ₊₁ × cⱼ₊₂)); ∇²d has the same blocks E(cⱼ). With ∇φ = ∇q/d − q∇d/d²,
 //!
 //!   ∇²φ = (∇²q − (q/d) ∇²d)/d − (∇φ ∇dᵀ + ∇d ∇φᵀ)/d,
 //!
@@ -45,7 +46,7 @@ fn e_cross(p: usize, z: [f64; 3]) -> [f64; 3] {
 
 /// φ(A, J) = det J · ψ(sym(A J⁻¹)), ψ(ε) = λ (tr ε)² + 2μ |ε|², with its gradient (18:
 /// ∂/∂A then ∂/∂J, each row-major) and Hessian (18×18 row-major, symmetric). The caller
-/// checks det J > 0.
+/// checks det J > 0. Kept out of line, so that profiles show it apart from the chain rule.
 #[inline(never)]
 pub fn phi_grad_hess(
     a: &[f64; 9],
@@ -132,18 +133,18 @@ pub fn phi_grad_hess(
     // single row i = bⱼ.
     let h = hess;
     for i in 0..3 {
-        for jj in 0..3 {
+        for (jj, bj) in b.iter().enumerate() {
             let r = 3 * i + jj;
             for col in r..18 {
                 let nc = &n[col];
-                h[18 * r + col] = b[jj][0] * nc[3 * i] + b[jj][1] * nc[3 * i + 1] + b[jj][2] * nc[3 * i + 2];
+                h[18 * r + col] = bj[0] * nc[3 * i] + bj[1] * nc[3 * i + 1] + bj[2] * nc[3 * i + 2];
             }
         }
     }
-    for v in 0..9 {
+    for (v, dv) in dm.iter().enumerate() {
         let r = 9 + v;
         for u in v..9 {
-            h[18 * r + 9 + u] = (0..9).map(|k| dm[v][k] * n[9 + u][k]).sum::<f64>();
+            h[18 * r + 9 + u] = dv.iter().zip(&n[9 + u]).map(|(x, y)| x * y).sum::<f64>();
         }
     }
     // P : ∂²M/∂Aᵢⱼ∂J_pq: Pᵢ · (e_p × c_q₊₁) at j = q + 2, Pᵢ · (c_q₊₂ × e_p) at j = q + 1.
@@ -151,10 +152,10 @@ pub fn phi_grad_hess(
         let x: [[f64; 3]; 3] = std::array::from_fn(|k| cross(c[k], *pi));
         for qq in 0..3 {
             let (q1, q2) = ((qq + 1) % 3, (qq + 2) % 3);
-            for pp in 0..3 {
+            for (pp, (&x1, &x2)) in x[q1].iter().zip(&x[q2]).enumerate() {
                 let col = 9 + 3 * pp + qq;
-                h[18 * (3 * i + q2) + col] += x[q1][pp];
-                h[18 * (3 * i + q1) + col] -= x[q2][pp];
+                h[18 * (3 * i + q2) + col] += x1;
+                h[18 * (3 * i + q1) + col] -= x2;
             }
         }
     }
@@ -184,7 +185,7 @@ pub fn phi_grad_hess(
     qd
 }
 
-#[cfg(test)]
+#[cfg(all(test, not(target_arch = "wasm32")))]
 mod tests {
     use super::super::dual::{Dual, Scalar};
     use super::super::element::phi;

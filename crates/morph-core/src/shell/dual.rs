@@ -1,5 +1,6 @@
-//! Forward-mode dual numbers with `N` tangents, for the exact Hessian of the shell's
-//! Gauss-point density: differentiating its analytic gradient once more.
+//! Forward-mode dual numbers with `N` tangents: differentiating the shell's analytic
+//! Gauss-point gradient once more gives the reference Hessian that the structured one in
+//! [`super::density`] is tested against (the kernels no longer use them).
 //!
 //! Kept rather than a crate: num-dual 0.16 (maintained, MIT/Apache-2.0, nalgebra 0.35)
 //! fits (`DualSVec64<18>`), but its derivative vectors are `Option`s combined in

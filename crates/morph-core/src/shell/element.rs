@@ -378,7 +378,7 @@ pub fn step_energy_derivatives(
     Some(e)
 }
 
-#[cfg(test)]
+#[cfg(all(test, not(target_arch = "wasm32")))]
 mod tests {
     use super::super::dual::{Dual, Scalar};
     use super::*;
