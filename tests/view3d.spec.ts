@@ -132,6 +132,7 @@ test('disk → vase: solved in the worker, U shown, plays; the last frame looks 
   expect(d.nFrames).toBe(65);
   await expect(page.locator('#frame-label')).toHaveText(/ \/ 64$/);
   recordTiming('view3d: vase solve (worker ms)', d.timings.solveWorkerMs);
+  recordTiming('view3d: vase solve, request → final path on the page (ms)', d.timings.solveRoundTripMs);
   recordTiming('view3d: vase demo, page open → solved (ms)', Date.now() - t0);
   recordTiming('view3d: vase U (physics, linear blend)', [d.energy, d.linearEnergy]);
   expect(d.energy).not.toBeNull();
@@ -204,6 +205,7 @@ test('heads: the head pair solves in the worker with a finite U and no inverted 
   await solved3(page, 1, 80_000);
   const d = await page.evaluate(() => ({ ...window.__view3d }));
   recordTiming('view3d: heads solve (worker ms)', d.timings.solveWorkerMs);
+  recordTiming('view3d: heads solve, request → final path on the page (ms)', d.timings.solveRoundTripMs);
   recordTiming('view3d: heads U (physics, linear blend)', [d.energy, d.linearEnergy]);
   recordTiming('view3d: elevation maps, heads (ms)', d.timings.detailMs);
   expect(Number.isFinite(d.energy!)).toBe(true);
