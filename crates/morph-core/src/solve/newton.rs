@@ -14,7 +14,7 @@
 //! multiply-adds factor H + μI in single precision instead (half the memory traffic, twice
 //! the SIMD lanes) and solve every step by CG on the double-precision H preconditioned with
 //! it, to the same tolerances; a level whose Hessians single precision does not serve (CG
-//! not converging in [`SINGLE_MAX_ITERATIONS`]) goes back to double-precision factors.
+//! not converging in `SINGLE_MAX_ITERATIONS` = 30 iterations) goes back to double-precision factors.
 //! Levels whose space-time factorisation would be expensive (at least
 //! [`NewtonSettings::time_grid_flops_ratio`] multiply-adds per frame and spatial block
 //! factor entry: large 2D meshes at many steps) never factor the space-time matrix: each
