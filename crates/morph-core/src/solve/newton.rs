@@ -183,16 +183,22 @@ impl<'p> Factor<'p> {
         ok
     }
 
-    /// Factor the matrix with lower-triangle `values`, rounded to single precision (half
-    /// the memory traffic and twice the SIMD lanes of [`Factor::solve`]), for use through
-    /// [`Factor::apply`] as a preconditioner; false if it is not positive definite in single
-    /// precision.
-    fn factor_single(&mut self, values: &[f64]) -> bool {
+    /// Factor the matrix with lower-triangle `values` plus `shift`·I (every column holds its
+    /// diagonal first), rounded to single precision (half the memory traffic and twice the
+    /// SIMD lanes of [`Factor::solve`]), for use through [`Factor::apply`] as a
+    /// preconditioner; false if it is not positive definite in single precision.
+    fn factor_single(&mut self, values: &[f64], shift: f64) -> bool {
         if self.l_single.is_empty() {
             self.l_single = vec![0.0; self.symbolic.len_val()];
         }
         self.a_single.clear();
         self.a_single.extend(values.iter().map(|&v| v as f32));
+        if shift > 0.0 {
+            for &d in &self.pattern.col_ptr()[..self.pattern.ncols()] {
+                let d = d as usize;
+                self.a_single[d] = (values[d] + shift) as f32;
+            }
+        }
         let ok = factorize(&self.symbolic, self.pattern, &self.a_single, &mut self.l_single, self.par, &mut self.mem);
         self.valid = if ok { Precision::Single } else { Precision::None };
         ok
@@ -450,8 +456,9 @@ pub fn minimize(
     // The time grid forced (ratio 0) needs no space-time analysis; else the analysis's
     // flops decide, against the work of the time grid's block factors.
     let forced = s.time_grid_flops_ratio == 0.0;
-    let (mut inner, flops) = match forced.then(|| TimeGrid::new(n, pf, cp, ri)).flatten() {
-        Some(tg) => (Inner::TimeGrid(Box::new(tg)), f64::INFINITY),
+    // `single`: factor in single precision (a preconditioner) while that works on this level.
+    let (mut inner, mut single) = match forced.then(|| TimeGrid::new(n, pf, cp, ri)).flatten() {
+        Some(tg) => (Inner::TimeGrid(Box::new(tg)), false),
         None => {
             let symbolic = analysis(pattern, pf)?;
             let flops = ordering::cholesky_flops(&symbolic);
@@ -462,22 +469,24 @@ pub fn minimize(
                 .flatten();
             match time_grid {
                 // The space-time analysis is not needed further: it is dropped here.
-                Some(tg) => (Inner::TimeGrid(Box::new(tg)), flops),
-                None => (Inner::Direct(Factor::new(pattern, symbolic, parallelism(s.threads))?), flops),
+                Some(tg) => (Inner::TimeGrid(Box::new(tg)), false),
+                None => (
+                    Inner::Direct(Factor::new(pattern, symbolic, parallelism(s.threads))?),
+                    flops >= s.single_precision_flops,
+                ),
             }
         }
     };
     stats.time_grid = matches!(inner, Inner::TimeGrid(_));
     let mut g = vec![0.0; n];
     let mut values = vec![0.0; nnz];
-    let mut shifted = vec![0.0; nnz];
+    // H + μI for a double-precision factorisation (filled on first use).
+    let mut shifted = Vec::new();
     let mut p = vec![0.0; n];
     let mut x_new = vec![0.0; n];
     let mut mu_reg = 0.0f64;
     let mut factor_undamped = false;
     let mut ncg = NewtonCg::new(n);
-    // Factor in single precision (a preconditioner) while that works on this level.
-    let mut single = matches!(inner, Inner::Direct(_)) && flops >= s.single_precision_flops;
     let mut last = (f64::INFINITY, f64::INFINITY);
     for it in 0..s.max_iterations {
         let e = obj.hessian(pattern, &x, &mut g, &mut values)?;
@@ -544,21 +553,15 @@ pub fn minimize(
                     }
                 }
             } else {
-                shifted.copy_from_slice(&values);
-                if mu_reg > 0.0 {
-                    for c in 0..n {
-                        shifted[pattern.col_ptr[c] as usize] += mu_reg * scale;
-                    }
-                }
                 stats.factorizations += 1;
                 let Inner::Direct(factor) = &mut inner else { unreachable!("the time grid is handled above") };
+                let shift = mu_reg * scale;
                 if single {
-                    if !factor.factor_single(&shifted) {
+                    if !factor.factor_single(&values, shift) {
                         mu_reg = (mu_reg * 10.0).max(MU_MIN);
                         continue;
                     }
                     factor_undamped = mu_reg == 0.0;
-                    let shift = mu_reg * scale;
                     match newton_cg(factor, pattern, &values, shift, &g, &mut p, &mut ncg, tight, SINGLE_MAX_ITERATIONS)
                     {
                         Ok((k, cg_exact)) => {
@@ -573,6 +576,13 @@ pub fn minimize(
                         }
                     }
                 } else {
+                    shifted.clear();
+                    shifted.extend_from_slice(&values);
+                    if mu_reg > 0.0 {
+                        for c in 0..n {
+                            shifted[pattern.col_ptr[c] as usize] += shift;
+                        }
+                    }
                     for i in 0..n {
                         p[i] = -g[i];
                     }
