@@ -84,39 +84,39 @@ fn newton_reuses_factorisations() {
     assert!(sol.report.converged);
 }
 
-/// Every level of every reference case solved by PCG with multigrid in time (forced: on
-/// these small meshes the direct factor is chosen) meets the reference energies, and the
-/// solves differ from the direct ones in their work counts (the time grid did run).
-#[test]
-fn time_grid_meets_reference() {
+/// Every reference case solved twice, with `setting(0.0)` (an inner solver forced on every
+/// level) and `setting(∞)` (never used): both meet the reference energies at every level
+/// (`check_with`), and their work counts differ (the forced solver did run).
+fn forced_and_off_meet_reference(what: &str, setting: impl Fn(f64) -> NewtonSettings) {
     for name in ["bar-arch", "bar-rot90", "gymnast-ab", "gymnast-abc"] {
-        let newton = NewtonSettings { time_grid_flops_ratio: 0.0, ..Default::default() };
-        let tg = check_with(name, &SolveOptions { newton, ..Default::default() });
-        let newton = NewtonSettings { time_grid_flops_ratio: f64::INFINITY, ..Default::default() };
-        let direct = check_with(name, &SolveOptions { newton, ..Default::default() });
+        let forced = check_with(name, &SolveOptions { newton: setting(0.0), ..Default::default() });
+        let off = check_with(name, &SolveOptions { newton: setting(f64::INFINITY), ..Default::default() });
         let work = |s: &morph_core::solve::Solution| {
             s.report.levels.iter().map(|l| (l.iterations, l.factorizations, l.cg_iterations)).collect::<Vec<_>>()
         };
-        eprintln!("{name}: time grid {:?}, direct {:?}", work(&tg), work(&direct));
-        assert_ne!(work(&tg), work(&direct), "{name}: the time grid was not used");
+        eprintln!("{name}: {what} {:?}, without {:?}", work(&forced), work(&off));
+        assert_ne!(work(&forced), work(&off), "{name}: {what} was not used");
     }
+}
+
+/// Every level of every reference case solved by PCG with multigrid in time (forced: on
+/// these small meshes the direct factor is chosen) meets the reference energies.
+#[test]
+fn time_grid_meets_reference() {
+    forced_and_off_meet_reference("the time grid", |r| NewtonSettings {
+        time_grid_flops_ratio: r,
+        ..Default::default()
+    });
 }
 
 /// Every level of every reference case with every factorisation in single precision
 /// (forced: these meshes are below the threshold) meets the reference energies: single
 /// precision only preconditions CG on the double-precision Hessian, and the stop tests are
-/// the same. The work counts differ from the double-precision solves (it did run).
+/// the same.
 #[test]
 fn single_precision_factors_meet_reference() {
-    for name in ["bar-arch", "bar-rot90", "gymnast-ab", "gymnast-abc"] {
-        let newton = NewtonSettings { single_precision_flops: 0.0, ..Default::default() };
-        let single = check_with(name, &SolveOptions { newton, ..Default::default() });
-        let newton = NewtonSettings { single_precision_flops: f64::INFINITY, ..Default::default() };
-        let double = check_with(name, &SolveOptions { newton, ..Default::default() });
-        let work = |s: &morph_core::solve::Solution| {
-            s.report.levels.iter().map(|l| (l.iterations, l.factorizations, l.cg_iterations)).collect::<Vec<_>>()
-        };
-        eprintln!("{name}: single {:?}, double {:?}", work(&single), work(&double));
-        assert_ne!(work(&single), work(&double), "{name}: no single-precision factorisation ran");
-    }
+    forced_and_off_meet_reference("single precision", |f| NewtonSettings {
+        single_precision_flops: f,
+        ..Default::default()
+    });
 }

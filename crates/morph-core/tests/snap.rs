@@ -70,25 +70,33 @@ fn demos_do_not_snap() {
     }
 }
 
+/// The twist solved with `setting(0.0)` (an inner solver forced on every level) reaches the
+/// optimum of `setting(∞)` (that solver never used) under both energies, with other work
+/// counts (the forced solver did run).
+fn forced_solves_the_twist(what: &str, setting: impl Fn(f64) -> morph_core::solve::newton::NewtonSettings) {
+    let p = load_case("scale/swirl16");
+    for energy in [StepEnergy::Paper, StepEnergy::Symmetric] {
+        let with = |value: f64| {
+            let opts =
+                SolveOptions { steps: Some(64), energy: Some(energy), newton: setting(value), ..Default::default() };
+            solve(&p, &opts, &mut |_| true).unwrap()
+        };
+        let (forced, off) = (with(0.0), with(f64::INFINITY));
+        assert!(forced.report.converged, "{energy:?}: {:?}", forced.report);
+        assert!(rel(forced.energy, off.energy) < 1e-10, "{energy:?}: {} vs {}", forced.energy, off.energy);
+        let work =
+            |s: &Solution| s.report.levels.iter().map(|l| (l.factorizations, l.cg_iterations)).collect::<Vec<_>>();
+        eprintln!("{energy:?}: {what} {:?}, without {:?}", work(&forced), work(&off));
+        assert_ne!(work(&forced), work(&off), "{energy:?}: {what} was not used");
+    }
+}
+
 /// The twist solved with multigrid-in-time PCG on every level (forced: the direct factor is
 /// chosen for a mesh this small) reaches the direct solve's optimum under both energies.
 #[test]
 fn time_grid_solves_the_twist() {
     use morph_core::solve::newton::NewtonSettings;
-    let p = load_case("scale/swirl16");
-    for energy in [StepEnergy::Paper, StepEnergy::Symmetric] {
-        let with = |time_grid: f64| {
-            let newton = NewtonSettings { time_grid_flops_ratio: time_grid, ..Default::default() };
-            let opts = SolveOptions { steps: Some(64), energy: Some(energy), newton, ..Default::default() };
-            solve(&p, &opts, &mut |_| true).unwrap()
-        };
-        let (tg, direct) = (with(0.0), with(f64::INFINITY));
-        assert!(tg.report.converged, "{energy:?}: {:?}", tg.report);
-        assert!(rel(tg.energy, direct.energy) < 1e-10, "{energy:?}: {} vs {}", tg.energy, direct.energy);
-        let work =
-            |s: &Solution| s.report.levels.iter().map(|l| (l.factorizations, l.cg_iterations)).collect::<Vec<_>>();
-        assert_ne!(work(&tg), work(&direct), "{energy:?}: the time grid was not used");
-    }
+    forced_solves_the_twist("the time grid", |r| NewtonSettings { time_grid_flops_ratio: r, ..Default::default() });
 }
 
 /// The twist (an indefinite Hessian on most iterations) with every factorisation in single
@@ -96,19 +104,5 @@ fn time_grid_solves_the_twist() {
 #[test]
 fn single_precision_solves_the_twist() {
     use morph_core::solve::newton::NewtonSettings;
-    let p = load_case("scale/swirl16");
-    for energy in [StepEnergy::Paper, StepEnergy::Symmetric] {
-        let with = |flops: f64| {
-            let newton = NewtonSettings { single_precision_flops: flops, ..Default::default() };
-            let opts = SolveOptions { steps: Some(64), energy: Some(energy), newton, ..Default::default() };
-            solve(&p, &opts, &mut |_| true).unwrap()
-        };
-        let (single, double) = (with(0.0), with(f64::INFINITY));
-        assert!(single.report.converged, "{energy:?}: {:?}", single.report);
-        assert!(rel(single.energy, double.energy) < 1e-10, "{energy:?}: {} vs {}", single.energy, double.energy);
-        let work =
-            |s: &Solution| s.report.levels.iter().map(|l| (l.factorizations, l.cg_iterations)).collect::<Vec<_>>();
-        eprintln!("{energy:?}: single {:?}, double {:?}", work(&single), work(&double));
-        assert_ne!(work(&single), work(&double), "{energy:?}: no single-precision factorisation ran");
-    }
+    forced_solves_the_twist("single precision", |f| NewtonSettings { single_precision_flops: f, ..Default::default() });
 }
