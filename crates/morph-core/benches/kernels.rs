@@ -1,5 +1,6 @@
 //! Micro-benchmarks of the small dense kernels (`cargo bench --bench kernels`): the shell
-//! element's step energy, gradient and exact Hessian (Eq. 10–11, `shell/density.rs`), the ARAP
+//! element's step energy, gradient and exact Hessian (Eq. 10–11, `shell/density.rs`), the
+//! plane quad's (Eq. 8–9, `element/`), the ARAP
 //! path (2×2 polar decompositions, interpolated maps, the per-frame solves) and the BVH's
 //! ray crossings and closest points. Each figure is printed beside the bar-arch Newton
 //! solve measured in the same run, since absolute times drift here.
@@ -114,6 +115,35 @@ fn main() {
             }
         });
         println!("| shell step energy + gradient + Hessian (48×48) | {:.0} ns |", per_element(ms));
+    }
+
+    // Plane quads of the gymnast: key 0 as the previous frame, a tenth of the way to key 1
+    // as the current one.
+    let gym = problem("cases/gymnast-ab.json");
+    let gq = gym.mesh.quads.len();
+    let gcur: Vec<f64> = gym.keys[0].iter().zip(&gym.keys[1]).map(|(a, b)| 0.9 * a + 0.1 * b).collect();
+    let mut gprev = vec![[0.0; 8]; gq];
+    let mut gnext = vec![[0.0; 8]; gq];
+    for q in 0..gq {
+        gym.mesh.gather(&gym.keys[0], q, &mut gprev[q]);
+        gym.mesh.gather(&gcur, q, &mut gnext[q]);
+    }
+    type Plane = fn(&[f64; 8], &[f64; 8], f64, f64, &mut [f64; 16], &mut [f64; 256]) -> Option<f64>;
+    let plane: Plane = black_box(morph_core::element::step_energy_derivatives);
+    let (mut pg, mut ph) = ([0.0; 16], [0.0; 256]);
+    if run("plane-hessian") {
+        let plane_passes = passes * 20;
+        let ms = median_ms(reps, || {
+            for _ in 0..plane_passes {
+                for q in 0..gq {
+                    black_box(plane(black_box(&gprev[q]), black_box(&gnext[q]), lam, mu, &mut pg, &mut ph).unwrap());
+                }
+            }
+        });
+        println!(
+            "| plane step energy + gradient + Hessian (16×16, {gq} gymnast quads) | {:.0} ns |",
+            ms * 1e6 / (plane_passes * gq) as f64
+        );
     }
 
     for (name, steps) in [("gymnast-ab", 64), ("bar-arch", 64)] {

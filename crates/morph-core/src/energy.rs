@@ -304,12 +304,39 @@ pub struct HessianPattern {
     pub row_idx: Vec<u32>,
     /// Element coordinates (`kind.element_dofs()`), the side of the per-quad tables.
     ne: usize,
-    /// Per quad, per (local row, local col) in one frame's ne coordinates (ne² entries
-    /// each, quad after quad): (local column, offset in that column) for the same-frame
-    /// block, or `FIXED`.
-    same: Vec<(u32, u32)>,
-    /// Per quad: (local column in frame i−1, offset) for the coupling to frame i.
-    cross: Vec<(u32, u32)>,
+    /// Whether each slot's next frame is free too (then its columns hold the coupling).
+    has_next: Vec<bool>,
+    /// The same-frame block of a quad into a slot whose next frame is free.
+    same_full: ScatterTable,
+    /// The same-frame block into a slot whose next frame is a key (no coupling part).
+    same_last: ScatterTable,
+    /// The coupling block (column in frame i−1, row in frame i).
+    cross: ScatterTable,
+}
+
+/// Per quad, the free entries of one ne×ne block of its element-step Hessian: (index in
+/// the 2ne×2ne element Hessian relative to the block's corner, offset of the value from
+/// the first value of the slot's columns).
+#[derive(Clone, Debug, Default)]
+struct ScatterTable {
+    entries: Vec<(u32, u32)>,
+    start: Vec<u32>,
+}
+
+impl ScatterTable {
+    fn quad(&self, q: usize) -> &[(u32, u32)] {
+        &self.entries[self.start[q] as usize..self.start[q + 1] as usize]
+    }
+
+    /// Add quad `q`'s block of `he` (its corner at `corner`) into `values`, the slot's
+    /// columns starting at `base`.
+    #[inline]
+    fn add(&self, q: usize, he: &[f64], corner: usize, base: usize, values: &mut [f64]) {
+        let (he, values) = (&he[corner..], &mut values[base..]);
+        for &(h, rel) in self.quad(q) {
+            values[rel as usize] += he[h as usize];
+        }
+    }
 }
 
 impl HessianPattern {
@@ -369,33 +396,50 @@ impl HessianPattern {
                 col_ptr.push(row_idx.len() as u32);
             }
         }
-        let mut same = vec![(FIXED, FIXED); ne * ne * mesh.quads.len()];
-        let mut cross = same.clone();
-        for (q, quad) in mesh.quads.iter().enumerate() {
-            let sm = &mut same[q * ne * ne..(q + 1) * ne * ne];
-            let cr = &mut cross[q * ne * ne..(q + 1) * ne * ne];
+        // Each column's first value relative to its slot's first, with and without the
+        // coupling part.
+        let (mut full_start, mut last_start) = (Vec::with_capacity(pf), Vec::with_capacity(pf));
+        let (mut full, mut last) = (0u32, 0u32);
+        for r in 0..pf {
+            full_start.push(full);
+            last_start.push(last);
+            full += (lower[r].len() + adj[r].len()) as u32;
+            last += lower[r].len() as u32;
+        }
+        let (mut same_full, mut same_last, mut cross) =
+            (ScatterTable::default(), ScatterTable::default(), ScatterTable::default());
+        for t in [&mut same_full, &mut same_last, &mut cross] {
+            t.start.push(0);
+        }
+        for quad in &mesh.quads {
             for i in 0..ne {
                 let r = fm.local[nd * quad[i / nd] + i % nd];
                 if r == FIXED {
                     continue;
                 }
+                let r = r as usize;
                 for j in 0..ne {
                     let s = fm.local[nd * quad[j / nd] + j % nd];
                     if s == FIXED {
                         continue;
                     }
+                    let h = (i * 2 * ne + j) as u32;
                     // Same frame: entry (row s, col r) stored when s ≥ r.
-                    if s >= r {
-                        let off = lower[r as usize].binary_search(&s).unwrap();
-                        sm[i * ne + j] = (r, off as u32);
+                    if s as usize >= r {
+                        let off = lower[r].binary_search(&s).unwrap() as u32;
+                        same_full.entries.push((h, full_start[r] + off));
+                        same_last.entries.push((h, last_start[r] + off));
                     }
                     // Cross: row s in frame i, column r in frame i−1.
-                    let off = lower[r as usize].len() + adj[r as usize].binary_search(&s).unwrap();
-                    cr[i * ne + j] = (r, off as u32);
+                    let off = (lower[r].len() + adj[r].binary_search(&s).unwrap()) as u32;
+                    cross.entries.push((h, full_start[r] + off));
                 }
             }
+            for t in [&mut same_full, &mut same_last, &mut cross] {
+                t.start.push(t.entries.len() as u32);
+            }
         }
-        HessianPattern { n: fm.n_free, col_ptr, row_idx, ne, same, cross }
+        HessianPattern { n: fm.n_free, col_ptr, row_idx, ne, has_next, same_full, same_last, cross }
     }
 
     /// Energy, gradient over the free coordinates, and Hessian values (lower CSC, laid out
@@ -450,33 +494,18 @@ impl HessianPattern {
                 }
                 // Same-frame blocks of frames i−1 and i, then the coupling (column in
                 // frame i−1, row in frame i).
-                let (same, cross) =
-                    (&self.same[q * ne * ne..(q + 1) * ne * ne], &self.cross[q * ne * ne..(q + 1) * ne * ne]);
+                let same = |s: usize| if self.has_next[s] { &self.same_full } else { &self.same_last };
                 if let Some(s) = sp {
-                    self.scatter(same, s * pf, &he, 0, 0, values);
+                    same(s).add(q, &he, 0, self.col_ptr[s * pf] as usize, values);
                 }
                 if let Some(s) = sc {
-                    self.scatter(same, s * pf, &he, ne, ne, values);
+                    same(s).add(q, &he, ne * 2 * ne + ne, self.col_ptr[s * pf] as usize, values);
                 }
                 if let (Some(s), Some(_)) = (sp, sc) {
-                    self.scatter(cross, s * pf, &he, 0, ne, values);
+                    self.cross.add(q, &he, ne, self.col_ptr[s * pf] as usize, values);
                 }
             }
         }
         Some(total)
-    }
-
-    /// Add the ne×ne block of `he` (2ne × 2ne) at (`row0`, `col0`) through a scatter table
-    /// whose columns start at unknown `base`.
-    #[inline]
-    fn scatter(&self, table: &[(u32, u32)], base: usize, he: &[f64], row0: usize, col0: usize, values: &mut [f64]) {
-        let ne = self.ne;
-        for (ij, &(r, off)) in table.iter().enumerate() {
-            if r != FIXED {
-                let (li, lj) = (ij / ne, ij % ne);
-                let at = self.col_ptr[base + r as usize] + off;
-                values[at as usize] += he[(row0 + li) * 2 * ne + col0 + lj];
-            }
-        }
     }
 }

@@ -1,5 +1,5 @@
 //! Element kernels: textbook stiffness, energy identity, exact derivatives vs finite
-//! differences on random non-degenerate quads.
+//! differences and vs the chain through G on random non-degenerate quads.
 #![cfg(not(target_arch = "wasm32"))]
 
 use morph_core::element::*;
@@ -182,6 +182,73 @@ proptest! {
                 prop_assert!((h[i * 16 + j] - h[j * 16 + i]).abs() < 1e-10 * (1.0 + h[i * 16 + j].abs()));
             }
         }
+    }
+}
+
+/// Step energy, gradient and Hessian chained through G = ∂N/∂(ξ, η) at every Gauss point
+/// (the textbook route the moment form of `step_energy_derivatives` replaces).
+fn chained_through_g(xp: &[f64; 8], xc: &[f64; 8], lam: f64, mu: f64) -> (f64, [f64; 16], [f64; 256]) {
+    let u: [f64; 8] = std::array::from_fn(|i| xc[i] - xp[i]);
+    let (mut e, mut gux, mut hux) = (0.0, [0.0; 16], [0.0; 256]);
+    for &[xi, eta] in &GAUSS_POINTS {
+        let g = shape_derivatives(xi, eta);
+        let (j, a) = (gradient_in_reference(xp, &g), gradient_in_reference(&u, &g));
+        let det = j[0] * j[3] - j[1] * j[2];
+        let (mut gphi, mut hphi) = ([0.0; 8], [0.0; 64]);
+        e += density::phi_grad_hess(&a, &j, lam, mu, 1.0 / det, &mut gphi, &mut hphi);
+        // φ index 4p + 2k + l → nodal index 8p + 2a + k (p = 0: u, 1: X).
+        for r in 0..16 {
+            let (p, a_, k) = (r / 8, (r % 8) / 2, r % 2);
+            for l in 0..2 {
+                gux[r] += gphi[4 * p + 2 * k + l] * g[a_][l];
+            }
+            for c in 0..16 {
+                let (q, b_, m) = (c / 8, (c % 8) / 2, c % 2);
+                for l in 0..2 {
+                    for n in 0..2 {
+                        hux[r * 16 + c] += g[a_][l] * hphi[(4 * p + 2 * k + l) * 8 + 4 * q + 2 * m + n] * g[b_][n];
+                    }
+                }
+            }
+        }
+    }
+    let (mut grad, mut hess) = ([0.0; 16], [0.0; 256]);
+    for i in 0..8 {
+        grad[i] = gux[8 + i] - gux[i];
+        grad[8 + i] = gux[i];
+        for c in 0..8 {
+            let (uu, ux, xu, xx) =
+                (hux[i * 16 + c], hux[i * 16 + 8 + c], hux[(8 + i) * 16 + c], hux[(8 + i) * 16 + 8 + c]);
+            hess[i * 16 + c] = uu - ux - xu + xx;
+            hess[i * 16 + 8 + c] = xu - uu;
+            hess[(8 + i) * 16 + c] = ux - uu;
+            hess[(8 + i) * 16 + 8 + c] = uu;
+        }
+    }
+    (e, grad, hess)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(300))]
+
+    /// The moment form of the element derivatives equals the chain through G at each
+    /// Gauss point to round-off.
+    #[test]
+    fn moment_form_matches_chain_through_g(xp in quad_strategy(), u in prop::array::uniform8(-0.4f64..0.4),
+                                           nu in -0.9f64..0.49) {
+        let (lam, mu) = Material::new(1.0, nu).unwrap().plane_stress_lame();
+        let xc: [f64; 8] = std::array::from_fn(|i| xp[i] + u[i]);
+        let (e1, g1, h1) = chained_through_g(&xp, &xc, lam, mu);
+        let (mut g2, mut h2) = ([0.0; 16], [0.0; 256]);
+        let e2 = step_energy_derivatives(&xp, &xc, lam, mu, &mut g2, &mut h2).unwrap();
+        let hs = h1.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        let gs = g1.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        prop_assert!((e1 - e2).abs() <= 1e-13 * e1.abs().max(1e-300), "energy {e1} vs {e2}");
+        for i in 0..16 { prop_assert!((g1[i] - g2[i]).abs() <= 1e-12 * gs, "grad {i}: {} vs {}", g1[i], g2[i]); }
+        for i in 0..256 { prop_assert!((h1[i] - h2[i]).abs() <= 1e-12 * hs, "hess {i}: {} vs {}", h1[i], h2[i]); }
+        let mut g3 = [0.0; 16];
+        step_energy_gradient(&xp, &xc, lam, mu, &mut g3).unwrap();
+        for i in 0..16 { prop_assert!((g1[i] - g3[i]).abs() <= 1e-12 * gs, "gradient-only {i}: {} vs {}", g1[i], g3[i]); }
     }
 }
 

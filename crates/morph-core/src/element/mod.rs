@@ -11,10 +11,12 @@
 //! Written as φ(A, J) = ψ(A adj J) / det J, its exact derivatives in (A, J) come from
 //! [`density`] (Hessian) and the generated [`kernel`] (gradient, and the reference the
 //! structured Hessian is tested against); chaining through G gives ∂/∂u and ∂/∂X,
-//! hence ∂K/∂X.
+//! hence ∂K/∂X. G depends on the nodes only through three [`moments`] per coordinate,
+//! so the Gauss points are summed in those and expanded to the nodes once.
 
 pub mod density;
 pub mod kernel;
+pub mod moments;
 
 pub use crate::quad::{shape_derivatives, shape_functions, GAUSS_ABSCISSA, GAUSS_POINTS, NODES};
 
@@ -196,15 +198,9 @@ pub fn stiffness(x: &[f64; 8], d: &[[f64; 3]; 3]) -> Option<[f64; 64]> {
     Some(k)
 }
 
-/// u = x_cur − x_prev.
-#[inline]
-fn step_displacement(x_prev: &[f64; 8], x_cur: &[f64; 8]) -> [f64; 8] {
-    std::array::from_fn(|i| x_cur[i] - x_prev[i])
-}
-
-/// What a Gauss point needs: G = ∂N/∂(ξ, η), J = X_prevᵀ G, det J and A = uᵀ G.
+/// What a Gauss point needs: J = X_prevᵀ G, det J and A = uᵀ G, from the [`moments`] of
+/// X_prev and u.
 struct GaussPoint {
-    g: [[f64; 2]; 4],
     j: [f64; 4],
     det: f64,
     a: [f64; 4],
@@ -212,23 +208,30 @@ struct GaussPoint {
 
 /// The [`GaussPoint`] at (ξ, η); `None` if det J ≤ 0 there.
 #[inline]
-fn gauss_kinematics(x_prev: &[f64; 8], u: &[f64; 8], xi: f64, eta: f64) -> Option<GaussPoint> {
-    let g = shape_derivatives(xi, eta);
-    let j = gradient_in_reference(x_prev, &g);
+fn gauss_kinematics(mx: &[f64; 6], mu: &[f64; 6], xi: f64, eta: f64) -> Option<GaussPoint> {
+    let j = moments::at_point(mx, xi, eta);
     let det = j[0] * j[3] - j[1] * j[2];
     if det.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
         return None;
     }
-    Some(GaussPoint { g, j, det, a: gradient_in_reference(u, &g) })
+    Some(GaussPoint { j, det, a: moments::at_point(mu, xi, eta) })
+}
+
+/// The moments of X = x_prev and of u = x_cur − x_prev.
+#[inline]
+fn step_moments(x_prev: &[f64; 8], x_cur: &[f64; 8]) -> ([f64; 6], [f64; 6]) {
+    let mx = moments::moments(x_prev);
+    let mc = moments::moments(x_cur);
+    (mx, std::array::from_fn(|i| mc[i] - mx[i]))
 }
 
 /// Step energy uᵀ Kₑ(X_prev) u with u = x_cur − x_prev (Eq. 8 for one element and step).
 /// `None` if the previous configuration has det J ≤ 0 at a Gauss point.
 pub fn step_energy(x_prev: &[f64; 8], x_cur: &[f64; 8], lam: f64, mu: f64) -> Option<f64> {
-    let u = step_displacement(x_prev, x_cur);
+    let (mx, mu_) = step_moments(x_prev, x_cur);
     let mut e = 0.0;
     for &[xi, eta] in &GAUSS_POINTS {
-        let GaussPoint { j, det, a, .. } = gauss_kinematics(x_prev, &u, xi, eta)?;
+        let GaussPoint { j, det, a } = gauss_kinematics(&mx, &mu_, xi, eta)?;
         // ψ(A adj J) / det J
         let m = [
             a[0] * j[3] - a[1] * j[2],
@@ -244,9 +247,43 @@ pub fn step_energy(x_prev: &[f64; 8], x_cur: &[f64; 8], lam: f64, mu: f64) -> Op
     Some(e)
 }
 
+/// Add a Gauss point's φ-gradient in (A, J) (index 4p + 2k + l) to the gradient in the
+/// moments of (u, X) (index 6p + 3k + β): ∂/∂m_{pk0} = φ_{pk0}, ∂/∂m_{pk1} = φ_{pk1},
+/// ∂/∂m_{pk2} = η·φ_{pk0} + ξ·φ_{pk1}.
+#[inline]
+fn accumulate_moment_gradient(gphi: &[f64; 8], xi: f64, eta: f64, rho: &mut [f64; 12]) {
+    for pk in 0..4 {
+        let (g0, g1) = (gphi[2 * pk], gphi[2 * pk + 1]);
+        rho[3 * pk] += g0;
+        rho[3 * pk + 1] += g1;
+        rho[3 * pk + 2] += eta * g0 + xi * g1;
+    }
+}
+
+/// The nodal gradient in (x_prev, x_cur) of a gradient `rho` in the moments of (u, X):
+/// u = x_cur − x_prev and X = x_prev give ∂/∂x_prev = ∂/∂X − ∂/∂u and ∂/∂x_cur = ∂/∂u,
+/// each expanded to the nodes by ¼ W.
+#[inline]
+fn nodal_gradient(rho: &[f64; 12], grad: &mut [f64; 16]) {
+    for k in 0..2 {
+        let r = |p: usize, b: usize| rho[6 * p + 3 * k + b];
+        let prev = moments::expand([0, 1, 2].map(|b| 0.25 * (r(1, b) - r(0, b))));
+        let cur = moments::expand([0, 1, 2].map(|b| 0.25 * r(0, b)));
+        for a in 0..4 {
+            grad[2 * a + k] = prev[a];
+            grad[8 + 2 * a + k] = cur[a];
+        }
+    }
+}
+
 /// Step energy with its exact gradient and Hessian in the 16 unknowns (x_prev, x_cur):
 /// `grad[0..8]` = ∂/∂x_prev, `grad[8..16]` = ∂/∂x_cur; `hess` is 16×16 row-major,
 /// symmetric. The x_prev part includes ∂Kₑ/∂X. `None` if det J ≤ 0 at a Gauss point.
+///
+/// Each Gauss point's 8×8 Hessian in (A, J) is summed into the 12×12 Hessian R in the
+/// [`moments`] of (u, X): with Gauss points (±g, ±g), it is enough to sum the point
+/// Hessians with the weights 1, sgn ξ, sgn η and sgn ξη. R is then taken to the moments
+/// of (x_prev, x_cur) and expanded to the nodes (¼ W on both sides).
 pub fn step_energy_derivatives(
     x_prev: &[f64; 8],
     x_cur: &[f64; 8],
@@ -255,61 +292,82 @@ pub fn step_energy_derivatives(
     grad: &mut [f64; 16],
     hess: &mut [f64; 256],
 ) -> Option<f64> {
-    let u = step_displacement(x_prev, x_cur);
-    // Accumulate in the variables (u, X): index p·8 + 2a + k, p = 0 for u, 1 for X.
-    let mut gux = [0.0; 16];
-    let mut hux = [0.0; 256];
+    let (mx, mu_) = step_moments(x_prev, x_cur);
     let mut e = 0.0;
+    let mut rho = [0.0; 12];
     let mut gphi = [0.0; 8];
-    let mut hphi = [0.0; 64];
-    for &[xi, eta] in &GAUSS_POINTS {
-        let GaussPoint { g, j, det, a } = gauss_kinematics(x_prev, &u, xi, eta)?;
-        e += density::phi_grad_hess(&a, &j, lam, mu, 1.0 / det, &mut gphi, &mut hphi);
-        // φ-variable index: 4p + 2k + l; nodal index: 8p + 2a + k.
-        accumulate_gradient(&gphi, &g, &mut gux);
-        // Block (p,k; q,m) of hphi is 2×2 over (l, n); nodal block is G B Gᵀ.
-        for p in 0..2 {
-            for k in 0..2 {
-                let r0 = 4 * p + 2 * k;
-                for q in 0..2 {
-                    for m in 0..2 {
-                        let c0 = 4 * q + 2 * m;
-                        let b = [
-                            hphi[r0 * 8 + c0],
-                            hphi[r0 * 8 + c0 + 1],
-                            hphi[(r0 + 1) * 8 + c0],
-                            hphi[(r0 + 1) * 8 + c0 + 1],
-                        ];
-                        for a_ in 0..4 {
-                            let ga = g[a_];
-                            let t0 = ga[0] * b[0] + ga[1] * b[2];
-                            let t1 = ga[0] * b[1] + ga[1] * b[3];
-                            let row = 8 * p + 2 * a_ + k;
-                            for (b_, gb) in g.iter().enumerate() {
-                                hux[row * 16 + 8 * q + 2 * b_ + m] += t0 * gb[0] + t1 * gb[1];
-                            }
-                        }
-                    }
-                }
+    // The point Hessians (upper triangles), in the order of GAUSS_POINTS.
+    let mut hphi = [[0.0; 64]; 4];
+    for (&[xi, eta], h) in GAUSS_POINTS.iter().zip(hphi.iter_mut()) {
+        let GaussPoint { j, det, a } = gauss_kinematics(&mx, &mu_, xi, eta)?;
+        e += density::phi_grad_hess_upper(&a, &j, lam, mu, 1.0 / det, &mut gphi, h);
+        accumulate_moment_gradient(&gphi, xi, eta, &mut rho);
+    }
+    // Σ_g of the point Hessians with the weights 1, sgn ξ_g, sgn η_g, sgn ξ_gη_g: the
+    // points are (−,−), (+,−), (+,+), (−,+).
+    let mut sums = [[0.0; 64]; 4];
+    for r in 0..8 {
+        for c in r..8 {
+            let i = r * 8 + c;
+            let (h0, h1, h2, h3) = (hphi[0][i], hphi[1][i], hphi[2][i], hphi[3][i]);
+            let (s, d, even, odd) = (h2 - h0, h1 - h3, h0 + h2, h1 + h3);
+            sums[0][i] = even + odd;
+            sums[1][i] = s + d;
+            sums[2][i] = s - d;
+            sums[3][i] = even - odd;
+        }
+    }
+    nodal_gradient(&rho, grad);
+    // R in the moments of (u, X), index 6p + 3k + β; φ index 4p + 2k + l.
+    let c = GAUSS_ABSCISSA;
+    let c2 = c * c;
+    let [s0, sx, se, sxe] = &sums;
+    let mut r = [[0.0; 12]; 12];
+    for pk in 0..4 {
+        for qm in 0..4 {
+            let (i0, i1, j0, j1) = (2 * pk, 2 * pk + 1, 2 * qm, 2 * qm + 1);
+            let at = |s: &[f64; 64], i: usize, j: usize| s[i.min(j) * 8 + i.max(j)];
+            let (ri, rj) = (3 * pk, 3 * qm);
+            r[ri][rj] = at(s0, i0, j0);
+            r[ri][rj + 1] = at(s0, i0, j1);
+            r[ri + 1][rj] = at(s0, i1, j0);
+            r[ri + 1][rj + 1] = at(s0, i1, j1);
+            r[ri][rj + 2] = c * (at(se, i0, j0) + at(sx, i0, j1));
+            r[ri + 1][rj + 2] = c * (at(se, i1, j0) + at(sx, i1, j1));
+            r[ri + 2][rj] = c * (at(se, i0, j0) + at(sx, i1, j0));
+            r[ri + 2][rj + 1] = c * (at(se, i0, j1) + at(sx, i1, j1));
+            r[ri + 2][rj + 2] = c2 * (at(s0, i0, j0) + at(s0, i1, j1) + at(sxe, i0, j1) + at(sxe, i1, j0));
+        }
+    }
+    // (u, X) → (x_prev, x_cur) in 6×6 blocks, with the ¼·¼ of the two expansions.
+    let mut rt = [[0.0; 12]; 12];
+    for i in 0..6 {
+        for j in 0..6 {
+            let (uu, ux, xu, xx) = (r[i][j], r[i][6 + j], r[6 + i][j], r[6 + i][6 + j]);
+            rt[i][j] = 0.0625 * (uu - ux - xu + xx);
+            rt[i][6 + j] = 0.0625 * (xu - uu);
+            rt[6 + i][j] = 0.0625 * (ux - uu);
+            rt[6 + i][6 + j] = 0.0625 * uu;
+        }
+    }
+    // Columns to nodes (12×16), then rows.
+    let mut cols = [[0.0; 16]; 12];
+    for (row, out) in rt.iter().zip(cols.iter_mut()) {
+        for qm in 0..4 {
+            let (q, m) = (qm / 2, qm % 2);
+            let v = moments::expand([row[3 * qm], row[3 * qm + 1], row[3 * qm + 2]]);
+            for b in 0..4 {
+                out[8 * q + 2 * b + m] = v[b];
             }
         }
     }
-    // (u, X) → (x_prev, x_cur): u = x_cur − x_prev, X = x_prev.
-    //   ∂/∂x_prev = ∂/∂X − ∂/∂u,  ∂/∂x_cur = ∂/∂u.
-    for i in 0..8 {
-        grad[i] = gux[8 + i] - gux[i];
-        grad[8 + i] = gux[i];
-    }
-    for r in 0..8 {
-        for c in 0..8 {
-            let uu = hux[r * 16 + c];
-            let ux = hux[r * 16 + 8 + c];
-            let xu = hux[(8 + r) * 16 + c];
-            let xx = hux[(8 + r) * 16 + 8 + c];
-            hess[r * 16 + c] = uu - ux - xu + xx;
-            hess[r * 16 + 8 + c] = xu - uu;
-            hess[(8 + r) * 16 + c] = ux - uu;
-            hess[(8 + r) * 16 + 8 + c] = uu;
+    for pk in 0..4 {
+        let (p, k) = (pk / 2, pk % 2);
+        for col in 0..16 {
+            let v = moments::expand([cols[3 * pk][col], cols[3 * pk + 1][col], cols[3 * pk + 2][col]]);
+            for a in 0..4 {
+                hess[(8 * p + 2 * a + k) * 16 + col] = v[a];
+            }
         }
     }
     Some(e)
@@ -324,31 +382,15 @@ pub fn step_energy_gradient(
     mu: f64,
     grad: &mut [f64; 16],
 ) -> Option<f64> {
-    let u = step_displacement(x_prev, x_cur);
-    let mut gux = [0.0; 16];
+    let (mx, mu_) = step_moments(x_prev, x_cur);
+    let mut rho = [0.0; 12];
     let mut e = 0.0;
     let mut gphi = [0.0; 8];
     for &[xi, eta] in &GAUSS_POINTS {
-        let GaussPoint { g, j, det, a } = gauss_kinematics(x_prev, &u, xi, eta)?;
+        let GaussPoint { j, det, a } = gauss_kinematics(&mx, &mu_, xi, eta)?;
         e += kernel::phi_grad(&a, &j, lam, mu, 1.0 / det, &mut gphi);
-        accumulate_gradient(&gphi, &g, &mut gux);
+        accumulate_moment_gradient(&gphi, xi, eta, &mut rho);
     }
-    for i in 0..8 {
-        grad[i] = gux[8 + i] - gux[i];
-        grad[8 + i] = gux[i];
-    }
+    nodal_gradient(&rho, grad);
     Some(e)
-}
-
-/// Chain a φ-gradient in (A, J) through G into the (u, X) nodal gradient:
-/// ∂φ/∂v_{a,k} = Σ_l ∂φ/∂M_{kl} G_{a,l} for M = A (p = 0) or J (p = 1).
-#[inline]
-fn accumulate_gradient(gphi: &[f64; 8], g: &[[f64; 2]; 4], gux: &mut [f64; 16]) {
-    for p in 0..2 {
-        for (a, ga) in g.iter().enumerate() {
-            for k in 0..2 {
-                gux[8 * p + 2 * a + k] += gphi[4 * p + 2 * k] * ga[0] + gphi[4 * p + 2 * k + 1] * ga[1];
-            }
-        }
-    }
 }
