@@ -1,8 +1,9 @@
 //! An editor drag re-solved natively: the problem at 16 steps is solved, then one node of
-//! its last key moves by 0.5 % of the key's width per move (20 moves) and each move is
-//! re-solved from the previous path (the app's warm start). Prints the solver's time per
-//! move (median, min, max) with its iterations and factorisations.
-//! `cargo run --release --example drag -- PROBLEM.json [NODE]`
+//! its last key moves by FRACTION (default 0.005: 0.5 %) of the key's width in x and y per
+//! move (20 moves) and each move is re-solved from the previous path (the app's warm
+//! start). Prints the solver's time per move (median, min, max) with its iterations and
+//! factorisations.
+//! `cargo run --release --example drag -- PROBLEM.json [NODE [FRACTION]]`
 use morph_core::solve::{solve, SolveOptions};
 use morph_core::Problem;
 
@@ -25,13 +26,14 @@ fn main() {
         let d2 = |a: usize| (0..nd).map(|k| (key[nd * a + k] - c[k]).powi(2)).sum::<f64>();
         (0..n).max_by(|&a, &b| d2(a).total_cmp(&d2(b))).unwrap()
     });
+    let frac: f64 = args.get(3).map(|a| a.parse().expect("a fraction of the width")).unwrap_or(0.005);
     let steps = 16;
     let opts = SolveOptions { steps: Some(steps), ..Default::default() };
     let mut sol = solve(&problem, &opts, &mut |_| true).expect("the first solve");
     let mut times = Vec::new();
     for m in 0..20 {
-        problem.keys[last][nd * node] += 0.005 * width;
-        problem.keys[last][nd * node + 1] += 0.005 * width;
+        problem.keys[last][nd * node] += frac * width;
+        problem.keys[last][nd * node + 1] += frac * width;
         let opts = SolveOptions { steps: Some(steps), start: Some(sol.path.clone()), ..Default::default() };
         sol = solve(&problem, &opts, &mut |_| true).expect("a re-solve");
         let l = &sol.report.levels[0];

@@ -269,6 +269,49 @@ fn warm_start_blends_a_moved_key_into_its_segment() {
     assert!(warm.report.levels[0].iterations <= 3, "{:?}", warm.report.levels);
 }
 
+/// A warm-started re-solve (an editor drag) starts from the factor the solve before it
+/// left for the same pattern, as its CG preconditioner: the second move of a drag needs
+/// fewer factorisations than the same move solved in a fresh thread (nothing kept), and
+/// reaches the same optimum. A cold solve does not: it is the same whatever ran before it.
+#[test]
+fn a_drag_starts_from_the_last_factor_and_a_cold_solve_does_not() {
+    let p = load_case("gymnast-ab");
+    let cold = solve_with(&p, Method::Newton, Init::Linear, 16);
+    let xs: Vec<f64> = p.keys[1].iter().step_by(2).copied().collect();
+    let width = xs.iter().cloned().fold(f64::NEG_INFINITY, f64::max) - xs.iter().cloned().fold(f64::INFINITY, f64::min);
+    // Two moves of `examples/drag.rs`: node 40 (the farthest from the centroid) by 0.5 %
+    // of the key's width in x and y each.
+    let moved = |p: &Problem| {
+        let mut q = p.clone();
+        q.keys[1][80] += 0.005 * width;
+        q.keys[1][81] += 0.005 * width;
+        q
+    };
+    let warm = |p: &Problem, start: &morph_core::Path| {
+        let opts = SolveOptions { steps: Some(16), start: Some(start.clone()), ..Default::default() };
+        solve(p, &opts, &mut |_| true).unwrap()
+    };
+    let (first, second) = (moved(&p), moved(&moved(&p)));
+    let move1 = warm(&first, &cold.path);
+    let move2 = warm(&second, &move1.path);
+    let nothing_kept = {
+        let (second, start) = (second.clone(), move1.path.clone());
+        std::thread::spawn(move || warm(&second, &start)).join().unwrap()
+    };
+    assert!(move2.report.converged && nothing_kept.report.converged);
+    let (kept, fresh) = (&move2.report.levels[0], &nothing_kept.report.levels[0]);
+    assert!(kept.factorizations < fresh.factorizations, "{kept:?} vs {fresh:?}");
+    let cold_drag = solve_with(&second, Method::Newton, Init::Linear, 16);
+    assert!(rel(move2.energy, cold_drag.energy) < 1e-10, "{} vs {}", move2.energy, cold_drag.energy);
+    assert!(rel(nothing_kept.energy, cold_drag.energy) < 1e-10);
+    let again = solve_with(&p, Method::Newton, Init::Linear, 16);
+    assert_eq!(again.energy, cold.energy);
+    let work = |s: &morph_core::solve::Solution| {
+        s.report.levels.iter().map(|l| (l.factorizations, l.cg_iterations)).collect::<Vec<_>>()
+    };
+    assert_eq!(work(&again), work(&cold));
+}
+
 #[test]
 fn equal_keys_rest_and_repeated_keys_split() {
     let p = load_case("gymnast-abc");

@@ -415,6 +415,9 @@ fn run_levels(
         })
         .sum();
     newton_settings.atol = newton_settings.atol.max(1e-22 * problem.material.young * area0);
+    // A warm start (an editor drag) depends on the solve before it anyway: it may start
+    // from that solve's last factor too.
+    newton_settings.kept_factor |= opts.start.is_some();
     // The optimum one level below, for the extrapolated start (the keys below 2 steps).
     let below = levels[0].is_multiple_of(2).then(|| linear_path(&problem.keys, levels[0] / 2, mesh.node_dofs()));
     let mut prolongation = prolong::Prolongation::new(below);

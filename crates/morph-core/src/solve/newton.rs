@@ -24,6 +24,9 @@
 //! and within 1 % of their threshold (`time_grid_step`). The preconditioner is set up
 //! afresh for every step: kept from the previous iterate (as the factor is) it cost more
 //! PCG iterations than the setups it saved (swirl256: 6.1 s instead of 3.9 s).
+//! A warm-started re-solve with the pattern of the solve before it (an editor drag) starts
+//! from that solve's last undamped factor as the CG preconditioner
+//! ([`NewtonSettings::kept_factor`]) and factors only when CG on it fails.
 //! Convergence: the Newton decrement
 //! λ² = −∇Uᵀp ≤ `rtol`·U (or ≤ `atol`), or a full undamped step taken from
 //! λ² ≤ 0.1·√rtol·U (quadratic convergence then puts the next decrement below the test),
@@ -62,6 +65,8 @@ struct Factor<'p> {
     mem: MemBuffer,
     /// Which factor holds the last successful factorisation (a failed one overwrites it).
     valid: Precision,
+    /// Whether that factorisation was of H itself (μ = 0): only such a factor is kept.
+    undamped: bool,
     par: Par,
 }
 
@@ -75,12 +80,22 @@ enum Precision {
 
 /// The last symbolic analysis and the pattern it is of. Re-solves of one problem at one
 /// step count (the editor's drags) have the same pattern: they skip the ordering and the
-/// analysis (about a third of a 16-step gymnast re-solve).
+/// analysis (about a third of a 16-step gymnast re-solve), and start from the last
+/// factor of that pattern as the CG preconditioner instead of factoring at once.
 struct LastAnalysis {
     per_frame: usize,
     col_ptr: Vec<u32>,
     row_idx: Vec<u32>,
     symbolic: Rc<SymbolicCholesky<u32>>,
+    /// The last valid factor of a level with this analysis (left by [`Factor`]'s drop).
+    factor: Option<KeptFactor>,
+}
+
+/// A factor's values and their precision, kept between solves.
+struct KeptFactor {
+    valid: Precision,
+    l_values: Vec<f64>,
+    l_single: Vec<f32>,
 }
 
 thread_local! {
@@ -91,16 +106,22 @@ thread_local! {
 /// an editor mesh at a drag's 16 steps is far below, a large ladder level is not kept).
 const LAST_ANALYSIS_MAX_ENTRIES: usize = 1 << 20;
 
-/// The analysis of `pattern`: the last one if it was of the same pattern, else a new one
-/// (which then becomes the last, if its pattern is small enough to keep a copy of).
-fn analysis(pattern: &HessianPattern, per_frame: usize) -> Option<Rc<SymbolicCholesky<u32>>> {
+/// Factors up to this many entries are kept with their analysis (16 MB in double
+/// precision; the gymnast at a drag's 16 steps has 0.19 M).
+const KEPT_FACTOR_MAX_ENTRIES: usize = 1 << 21;
+
+/// The analysis of `pattern`: the last one if it was of the same pattern (with the last
+/// factor of it, if one was kept), else a new one (which then becomes the last, if its
+/// pattern is small enough to keep a copy of).
+fn analysis(pattern: &HessianPattern, per_frame: usize) -> Option<(Rc<SymbolicCholesky<u32>>, Option<KeptFactor>)> {
     let same =
         |l: &LastAnalysis| l.per_frame == per_frame && l.col_ptr == pattern.col_ptr && l.row_idx == pattern.row_idx;
     let last = LAST_ANALYSIS.with(|c| c.borrow_mut().take());
-    if let Some(hit) = last.filter(|l| same(l)) {
+    if let Some(mut hit) = last.filter(|l| same(l)) {
         let symbolic = hit.symbolic.clone();
+        let kept = hit.factor.take();
         LAST_ANALYSIS.with(|c| *c.borrow_mut() = Some(hit));
-        return Some(symbolic);
+        return Some((symbolic, kept));
     }
     let n = pattern.n;
     let sym = SymbolicSparseColMatRef::new_checked(n, n, &pattern.col_ptr, None, &pattern.row_idx);
@@ -112,10 +133,29 @@ fn analysis(pattern: &HessianPattern, per_frame: usize) -> Option<Rc<SymbolicCho
                 col_ptr: pattern.col_ptr.clone(),
                 row_idx: pattern.row_idx.clone(),
                 symbolic: symbolic.clone(),
+                factor: None,
             })
         });
     }
-    Some(symbolic)
+    Some((symbolic, None))
+}
+
+/// A factor whose analysis is the kept one leaves its values there when it is dropped.
+impl Drop for Factor<'_> {
+    fn drop(&mut self) {
+        if self.valid == Precision::None || !self.undamped || self.symbolic.len_val() > KEPT_FACTOR_MAX_ENTRIES {
+            return;
+        }
+        LAST_ANALYSIS.with(|c| {
+            if let Some(last) = c.borrow_mut().as_mut().filter(|l| Rc::ptr_eq(&l.symbolic, &self.symbolic)) {
+                last.factor = Some(KeptFactor {
+                    valid: self.valid,
+                    l_values: std::mem::take(&mut self.l_values),
+                    l_single: std::mem::take(&mut self.l_single),
+                });
+            }
+        });
+    }
 }
 
 impl<'p> Factor<'p> {
@@ -138,8 +178,15 @@ impl<'p> Factor<'p> {
             symbolic,
             mem,
             valid: Precision::None,
+            undamped: false,
             par,
         })
+    }
+
+    /// Take a kept factor (of an earlier solve with this analysis) as the last one.
+    fn adopt(&mut self, kept: KeptFactor) {
+        (self.valid, self.l_values, self.l_single) = (kept.valid, kept.l_values, kept.l_single);
+        self.undamped = true;
     }
 
     /// Solve with the last successful factorisation in place (M⁻¹·rhs, a preconditioner).
@@ -404,6 +451,11 @@ pub struct NewtonSettings {
     /// precision, as the CG preconditioner of each step ([`SINGLE_PRECISION_FLOPS`]; 0:
     /// every direct level, ∞: none).
     pub single_precision_flops: f64,
+    /// Start from the last factor kept for this Hessian pattern (by an earlier solve in this
+    /// thread, see `LastAnalysis`) as the CG preconditioner, instead of factoring at once.
+    /// The ladder sets it for warm-started solves, whose result depends on the solve
+    /// before them anyway; a cold solve is then independent of what ran before it.
+    pub kept_factor: bool,
     /// Threads for the factorisations and solves (faer over rayon): 1 is single-threaded
     /// (the default, and the only choice without the crate's `threads` feature), 0 all cores.
     pub threads: usize,
@@ -418,6 +470,7 @@ impl Default for NewtonSettings {
             threads: 1,
             time_grid_flops_ratio: TIME_GRID_FLOPS_RATIO,
             single_precision_flops: SINGLE_PRECISION_FLOPS,
+            kept_factor: false,
         }
     }
 }
@@ -460,7 +513,7 @@ pub fn minimize(
     let (mut inner, mut single) = match forced.then(|| TimeGrid::new(n, pf, cp, ri)).flatten() {
         Some(tg) => (Inner::TimeGrid(Box::new(tg)), false),
         None => {
-            let symbolic = analysis(pattern, pf)?;
+            let (symbolic, kept) = analysis(pattern, pf)?;
             let flops = ordering::cholesky_flops(&symbolic);
             let block_work = |entries: usize| (n / pf) as f64 * entries as f64;
             let time_grid = timegrid::block_factor_entries(pf, cp, ri)
@@ -470,10 +523,13 @@ pub fn minimize(
             match time_grid {
                 // The space-time analysis is not needed further: it is dropped here.
                 Some(tg) => (Inner::TimeGrid(Box::new(tg)), false),
-                None => (
-                    Inner::Direct(Factor::new(pattern, symbolic, parallelism(s.threads))?),
-                    flops >= s.single_precision_flops,
-                ),
+                None => {
+                    let mut factor = Factor::new(pattern, symbolic, parallelism(s.threads))?;
+                    if let Some(kept) = kept.filter(|_| s.kept_factor) {
+                        factor.adopt(kept);
+                    }
+                    (Inner::Direct(factor), flops >= s.single_precision_flops)
+                }
             }
         }
     };
@@ -485,7 +541,8 @@ pub fn minimize(
     let mut p = vec![0.0; n];
     let mut x_new = vec![0.0; n];
     let mut mu_reg = 0.0f64;
-    let mut factor_undamped = false;
+    // A kept factor (an earlier solve's, at μ = 0) is tried as a CG preconditioner first.
+    let mut factor_undamped = matches!(&inner, Inner::Direct(f) if f.valid != Precision::None);
     let mut ncg = NewtonCg::new(n);
     let mut last = (f64::INFINITY, f64::INFINITY);
     for it in 0..s.max_iterations {
@@ -562,6 +619,7 @@ pub fn minimize(
                         continue;
                     }
                     factor_undamped = mu_reg == 0.0;
+                    factor.undamped = factor_undamped;
                     match newton_cg(factor, pattern, &values, shift, &g, &mut p, &mut ncg, tight, SINGLE_MAX_ITERATIONS)
                     {
                         Ok((k, cg_exact)) => {
@@ -592,6 +650,7 @@ pub fn minimize(
                         continue;
                     }
                     factor_undamped = mu_reg == 0.0;
+                    factor.undamped = factor_undamped;
                 }
             }
             let slope = dot(&g, &p);
