@@ -89,7 +89,7 @@ fn main() {
         for c in 0..n {
             values[pat.col_ptr[c] as usize] = 1.0 + OFF * degree[c] as f64;
         }
-        let a = analyse(sym, fm.per_frame).unwrap();
+        let a = analyse(sym, fm.per_frame, false).unwrap();
         println!(
             "{file} at {steps} steps: {n} unknowns, {} ordering, nnz(L) {}, {:.3e} flops, supernode width {:.0}",
             a.chosen,

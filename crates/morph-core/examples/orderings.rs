@@ -95,7 +95,7 @@ fn main() {
             );
         }
         let t = Instant::now();
-        let a = analyse(sym, fm.per_frame).unwrap();
+        let a = analyse(sym, fm.per_frame, false).unwrap();
         let ms = t.elapsed().as_secs_f64() * 1e3;
         println!("| {name} | {n} | | chosen: {} | | | | {ms:.1} (all) |", a.chosen);
     }

@@ -120,7 +120,7 @@ fn main() {
             // The direct factorisation at the same μ (Newton's ordering choice).
             let sym = SymbolicSparseColMatRef::new_checked(n, n, &pat.col_ptr, None, &pat.row_idx);
             let t = Instant::now();
-            let analysis = analyse(sym, fm.per_frame).unwrap();
+            let analysis = analyse(sym, fm.per_frame, false).unwrap();
             let analyse_ms = ms(t);
             let symbolic = analysis.symbolic;
             let req = StackReq::or(

@@ -5,6 +5,7 @@
 use super::lbfgs::FirstOrderSettings;
 use super::newton::NewtonSettings;
 use super::objective::Objective;
+use super::ordering;
 use super::scale::{MorphScale, Units};
 use super::{budget, gradient, lbfgs, newton, prolong, Init, IterInfo, LevelReport, Method, SolveReport, StopReason};
 use crate::baseline::arap::arap_path;
@@ -483,6 +484,9 @@ fn run_levels(
             // A level with more frames needs at least as many flops per frame (fill grows
             // with the frame count), so it takes the time grid too: skip its analysis.
             newton_settings.time_grid_flops_ratio = 0.0;
+        }
+        if stats.ordering.is_some_and(|o| ordering::ladder_keeps_time_major(o, s)) {
+            newton_settings.time_major_only = true;
         }
         reports.push(LevelReport {
             steps: s,

@@ -87,6 +87,8 @@ struct LastAnalysis {
     col_ptr: Vec<u32>,
     row_idx: Vec<u32>,
     symbolic: Rc<SymbolicCholesky<u32>>,
+    /// The ordering it was analysed with ([`ordering::Analysis::chosen`]).
+    chosen: &'static str,
     /// The last valid factor of a level with this analysis (left by [`Factor`]'s drop).
     factor: Option<KeptFactor>,
 }
@@ -112,20 +114,26 @@ const KEPT_FACTOR_MAX_ENTRIES: usize = 1 << 21;
 
 /// The analysis of `pattern`: the last one if it was of the same pattern (with the last
 /// factor of it, if one was kept), else a new one (which then becomes the last, if its
-/// pattern is small enough to keep a copy of).
-fn analysis(pattern: &HessianPattern, per_frame: usize) -> Option<(Rc<SymbolicCholesky<u32>>, Option<KeptFactor>)> {
+/// pattern is small enough to keep a copy of), with the name of its ordering.
+/// `time_major_only`: a new analysis tries no other space-time ordering.
+fn analysis(
+    pattern: &HessianPattern,
+    per_frame: usize,
+    time_major_only: bool,
+) -> Option<(Rc<SymbolicCholesky<u32>>, &'static str, Option<KeptFactor>)> {
     let same =
         |l: &LastAnalysis| l.per_frame == per_frame && l.col_ptr == pattern.col_ptr && l.row_idx == pattern.row_idx;
     let last = LAST_ANALYSIS.with(|c| c.borrow_mut().take());
     if let Some(mut hit) = last.filter(|l| same(l)) {
-        let symbolic = hit.symbolic.clone();
+        let (symbolic, chosen) = (hit.symbolic.clone(), hit.chosen);
         let kept = hit.factor.take();
         LAST_ANALYSIS.with(|c| *c.borrow_mut() = Some(hit));
-        return Some((symbolic, kept));
+        return Some((symbolic, chosen, kept));
     }
     let n = pattern.n;
     let sym = SymbolicSparseColMatRef::new_checked(n, n, &pattern.col_ptr, None, &pattern.row_idx);
-    let symbolic = Rc::new(ordering::analyse(sym, per_frame)?.symbolic);
+    let analysed = ordering::analyse(sym, per_frame, time_major_only)?;
+    let (symbolic, chosen) = (Rc::new(analysed.symbolic), analysed.chosen);
     if pattern.row_idx.len() <= LAST_ANALYSIS_MAX_ENTRIES {
         LAST_ANALYSIS.with(|c| {
             *c.borrow_mut() = Some(LastAnalysis {
@@ -133,11 +141,12 @@ fn analysis(pattern: &HessianPattern, per_frame: usize) -> Option<(Rc<SymbolicCh
                 col_ptr: pattern.col_ptr.clone(),
                 row_idx: pattern.row_idx.clone(),
                 symbolic: symbolic.clone(),
+                chosen,
                 factor: None,
             })
         });
     }
-    Some((symbolic, None))
+    Some((symbolic, chosen, None))
 }
 
 /// A factor whose analysis is the kept one leaves its values there when it is dropped.
@@ -435,6 +444,8 @@ pub struct NewtonStats {
     pub cg_iterations: usize,
     /// Whether the level solved its steps by multigrid in time (else the direct factor).
     pub time_grid: bool,
+    /// The space-time analysis's ordering ([`ordering::Analysis::chosen`]), if analysed.
+    pub ordering: Option<&'static str>,
 }
 
 /// Newton settings.
@@ -451,6 +462,9 @@ pub struct NewtonSettings {
     /// precision, as the CG preconditioner of each step ([`SINGLE_PRECISION_FLOPS`]; 0:
     /// every direct level, ∞: none).
     pub single_precision_flops: f64,
+    /// Analyse the time-major ordering only, not the dissection (the ladder's levels above
+    /// one that chose it: [`ordering::ladder_keeps_time_major`]).
+    pub time_major_only: bool,
     /// Start from the last factor kept for this Hessian pattern (by an earlier solve in this
     /// thread, see `LastAnalysis`) as the CG preconditioner, instead of factoring at once.
     /// The ladder sets it for warm-started solves, whose result depends on the solve
@@ -471,6 +485,7 @@ impl Default for NewtonSettings {
             time_grid_flops_ratio: TIME_GRID_FLOPS_RATIO,
             single_precision_flops: SINGLE_PRECISION_FLOPS,
             kept_factor: false,
+            time_major_only: false,
         }
     }
 }
@@ -513,7 +528,8 @@ pub fn minimize(
     let (mut inner, mut single) = match forced.then(|| TimeGrid::new(n, pf, cp, ri)).flatten() {
         Some(tg) => (Inner::TimeGrid(Box::new(tg)), false),
         None => {
-            let (symbolic, kept) = analysis(pattern, pf)?;
+            let (symbolic, chosen, kept) = analysis(pattern, pf, s.time_major_only)?;
+            stats.ordering = Some(chosen);
             let flops = ordering::cholesky_flops(&symbolic);
             let block_work = |entries: usize| (n / pf) as f64 * entries as f64;
             let time_grid = timegrid::block_factor_entries(pf, cp, ri)

@@ -363,6 +363,16 @@ pub fn flop_weighted_supernode_width(symbolic: &SymbolicCholesky<u32>) -> f64 {
     }
 }
 
+/// Whether the ladder's levels above one that chose the time-major ordering at `steps`
+/// per segment take it without analysing the dissection: from 4 steps up. The
+/// dissection's flops relative to time-major's grew with every doubling from 4 steps on
+/// every reference, scale and 3D case (`tests/ordering.rs`; e.g. the vase 0.35, 0.87, 1.35,
+/// 1.71, 1.95 at 4–64 steps), so once time-major wins it keeps winning; below 4 steps
+/// the ratio moved both ways.
+pub fn ladder_keeps_time_major(chosen: &str, steps: usize) -> bool {
+    chosen == "time-major" && steps >= 4
+}
+
 /// A symbolic analysis with the ordering it was given, and every candidate's flops.
 pub struct Analysis {
     pub symbolic: SymbolicCholesky<u32>,
@@ -381,7 +391,8 @@ pub struct Analysis {
 /// docs/benchmarks.md.)
 /// Supernodal is forced: on these Hessians it measured 1.3–3× faster than the simplicial
 /// kernel faer's heuristic picks for small meshes.
-pub fn analyse(pattern: SymbolicSparseColMatRef<'_, u32>, per_frame: usize) -> Option<Analysis> {
+/// With `time_major_only`, the dissection is not analysed (see [`ladder_keeps_time_major`]).
+pub fn analyse(pattern: SymbolicSparseColMatRef<'_, u32>, per_frame: usize, time_major_only: bool) -> Option<Analysis> {
     let params = CholeskySymbolicParams {
         supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SUPERNODAL,
         ..Default::default()
@@ -390,7 +401,8 @@ pub fn analyse(pattern: SymbolicSparseColMatRef<'_, u32>, per_frame: usize) -> O
     let mut best: Option<(f64, &'static str, SymbolicCholesky<u32>)> = None;
     let mut candidates = Vec::new();
     if let Some(st) = SpaceTime::from_pattern(n, per_frame, pattern.col_ptr(), pattern.row_idx()) {
-        for (name, fwd) in [("time-major", st.time_major()), ("dissection", st.nested_dissection(1.0))] {
+        let dissection = (!time_major_only).then(|| ("dissection", st.nested_dissection(1.0)));
+        for (name, fwd) in std::iter::once(("time-major", st.time_major())).chain(dissection) {
             // An order that is not a permutation (a bug) is skipped, not a panic in faer.
             let mut inv = vec![u32::MAX; n];
             for (k, &i) in fwd.iter().enumerate() {
