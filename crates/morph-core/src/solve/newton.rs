@@ -112,15 +112,20 @@ const LAST_ANALYSIS_MAX_ENTRIES: usize = 1 << 20;
 /// precision; the gymnast at a drag's 16 steps has 0.19 M).
 const KEPT_FACTOR_MAX_ENTRIES: usize = 1 << 21;
 
+/// What [`analysis`] gives a level.
+struct LevelAnalysis {
+    symbolic: Rc<SymbolicCholesky<u32>>,
+    /// The ordering's name.
+    chosen: &'static str,
+    /// The last factor of this analysis, if one was kept.
+    kept: Option<KeptFactor>,
+}
+
 /// The analysis of `pattern`: the last one if it was of the same pattern (with the last
 /// factor of it, if one was kept), else a new one (which then becomes the last, if its
 /// pattern is small enough to keep a copy of), with the name of its ordering.
 /// `time_major_only`: a new analysis tries no other space-time ordering.
-fn analysis(
-    pattern: &HessianPattern,
-    per_frame: usize,
-    time_major_only: bool,
-) -> Option<(Rc<SymbolicCholesky<u32>>, &'static str, Option<KeptFactor>)> {
+fn analysis(pattern: &HessianPattern, per_frame: usize, time_major_only: bool) -> Option<LevelAnalysis> {
     let same =
         |l: &LastAnalysis| l.per_frame == per_frame && l.col_ptr == pattern.col_ptr && l.row_idx == pattern.row_idx;
     let last = LAST_ANALYSIS.with(|c| c.borrow_mut().take());
@@ -128,7 +133,7 @@ fn analysis(
         let (symbolic, chosen) = (hit.symbolic.clone(), hit.chosen);
         let kept = hit.factor.take();
         LAST_ANALYSIS.with(|c| *c.borrow_mut() = Some(hit));
-        return Some((symbolic, chosen, kept));
+        return Some(LevelAnalysis { symbolic, chosen, kept });
     }
     let n = pattern.n;
     let sym = SymbolicSparseColMatRef::new_checked(n, n, &pattern.col_ptr, None, &pattern.row_idx);
@@ -146,7 +151,7 @@ fn analysis(
             })
         });
     }
-    Some((symbolic, chosen, None))
+    Some(LevelAnalysis { symbolic, chosen, kept: None })
 }
 
 /// A factor whose analysis is the kept one leaves its values there when it is dropped.
@@ -528,7 +533,7 @@ pub fn minimize(
     let (mut inner, mut single) = match forced.then(|| TimeGrid::new(n, pf, cp, ri)).flatten() {
         Some(tg) => (Inner::TimeGrid(Box::new(tg)), false),
         None => {
-            let (symbolic, chosen, kept) = analysis(pattern, pf, s.time_major_only)?;
+            let LevelAnalysis { symbolic, chosen, kept } = analysis(pattern, pf, s.time_major_only)?;
             stats.ordering = Some(chosen);
             let flops = ordering::cholesky_flops(&symbolic);
             let block_work = |entries: usize| (n / pf) as f64 * entries as f64;
