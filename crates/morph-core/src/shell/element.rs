@@ -20,9 +20,11 @@
 //! with the 3D Lamé pair. Its gradient in (A, J) is analytic, ∂φ/∂A = det J · s J⁻ᵀ and
 //! ∂φ/∂J = det J (ψ J⁻ᵀ − Hᵀ s J⁻ᵀ) with H = A J⁻¹, s = ∂ψ/∂ε = 2λ tr ε I + 4μ ε; the
 //! Hessian is [`super::density::phi_grad_hess`], written through ψ's structure. Both are
-//! exact and include ∂K/∂X through J.
+//! exact and include ∂K/∂X through J. The element Hessian sums the Gauss points in the
+//! moments of the nodal fields through which J and A depend on them
+//! ([`step_energy_derivatives`]) and expands to the nodes once.
 
-use super::density::phi_grad_hess;
+use super::density::phi_grad_hess_upper_by_columns;
 use super::dual::Scalar;
 use crate::quad::{shape_derivatives, shape_functions, GAUSS_ABSCISSA, GAUSS_POINTS};
 
@@ -242,31 +244,6 @@ fn to_prev_cur(gux: &[f64; 2 * DOFS], grad: &mut [f64]) {
     }
 }
 
-/// hp + sign · hm, an (A, J) Hessian (18×18), in (α, β) = (G x_prev, G x_cur): A = β − α
-/// and J = α, so H_αα = H_AA − H_AJ − H_JA + H_JJ, H_αβ = H_JA − H_AA, H_βα = H_AJ − H_AA,
-/// H_ββ = H_AA.
-#[inline]
-fn to_prev_cur_hessian(hp: &[f64; 18 * 18], hm: &[f64; 18 * 18], sign: f64) -> [f64; 18 * 18] {
-    let mut out = [0.0; 18 * 18];
-    for r in 0..9 {
-        let (a, j) = (18 * r, 18 * (9 + r));
-        let (pa, pj, ma, mj) = (&hp[a..a + 18], &hp[j..j + 18], &hm[a..a + 18], &hm[j..j + 18]);
-        let (oa, oj) = out.split_at_mut(j);
-        let (oa, oj) = (&mut oa[a..a + 18], &mut oj[..18]);
-        for c in 0..9 {
-            let aa = pa[c] + sign * ma[c];
-            let aj = pa[9 + c] + sign * ma[9 + c];
-            let ja = pj[c] + sign * mj[c];
-            let jj = pj[9 + c] + sign * mj[9 + c];
-            oa[c] = aa - aj - ja + jj;
-            oa[9 + c] = ja - aa;
-            oj[c] = aj - aa;
-            oj[9 + c] = aa;
-        }
-    }
-    out
-}
-
 /// Step energy and its exact gradient in (x_prev, x_cur) (`grad`: 48 values, ∂/∂x_prev
 /// first). `None` if det J ≤ 0 at a Gauss point of x_prev.
 pub fn step_energy_gradient(x_prev: &[f64], x_cur: &[f64], lam: f64, mu: f64, grad: &mut [f64]) -> Option<f64> {
@@ -283,20 +260,117 @@ pub fn step_energy_gradient(x_prev: &[f64], x_cur: &[f64], lam: f64, mu: f64, gr
     Some(e)
 }
 
+/// m_β = Σₐ wₐ,β vₐ (β = 0..3) of four node values, wₐ = (1, ξₐ, ηₐ, ξₐηₐ) at the nodes
+/// (−1,−1), (1,−1), (1,1), (−1,1).
+#[inline]
+fn moments4(v: [f64; 4]) -> [f64; 4] {
+    let (s02, s13) = (v[0] + v[2], v[1] + v[3]);
+    [s02 + s13, (v[1] + v[2]) - (v[0] + v[3]), (v[2] + v[3]) - (v[0] + v[1]), s02 - s13]
+}
+
+/// Σ_β wₐ,β r_β (a = 0..3): the node values of a derivative whose coefficients in the
+/// [`moments4`] are r (the transpose of [`moments4`]; each node meets each r_β once, ±1).
+#[inline]
+fn nodes4(r: [f64; 4]) -> [f64; 4] {
+    let (a, b, c, e) = (r[0] + r[3], r[0] - r[3], r[1] + r[2], r[1] - r[2]);
+    [a - c, b + e, a + c, b - e]
+}
+
+/// The moments through which a field's 24 node values enter Σ_v V_v ⊗ G_v: ¼ of the
+/// [`moments4`] of each coordinate, the positions' P₁, P₂, P₃ and the directors' D₀, D₁,
+/// D₂, D₃ (`[μ][k]` in that order; P₀ is a translation, which G does not see). Since
+/// Σₐ Nₐ vₐ = m₀ + ξ m₁ + η m₂ + ξη m₃ and Σₐ ∂Nₐ/∂ξ vₐ = m₁ + η m₃,
+///
+///   J = [P₁ + ηP₃ + ζ(D₁ + ηD₃) | P₂ + ξP₃ + ζ(D₂ + ξD₃) | D₀ + ξD₁ + ηD₂ + ξηD₃],
+///
+/// twelve terms c_t(ξ, η, ζ) M_{μₜ} ⊗ e_{lₜ}, listed in [`TERMS`].
+#[inline]
+fn field_moments(v: &[f64]) -> [[f64; 3]; 7] {
+    let mut out = [[0.0; 3]; 7];
+    for k in 0..3 {
+        let p = moments4([0, 1, 2, 3].map(|a| 0.25 * v[6 * a + k]));
+        let d = moments4([0, 1, 2, 3].map(|a| 0.25 * v[6 * a + 3 + k]));
+        for b in 0..3 {
+            out[b][k] = p[1 + b];
+        }
+        for b in 0..4 {
+            out[3 + b][k] = d[b];
+        }
+    }
+    out
+}
+
+/// The terms of J in the [`field_moments`]: (moment μ, column l, monomial), the monomial
+/// c_t the product of the coordinates in its mask (bit 0 ξ, bit 1 η, bit 2 ζ).
+const TERMS: [(usize, usize, usize); 12] = [
+    (0, 0, 0),
+    (1, 1, 0),
+    (2, 0, 2),
+    (2, 1, 1),
+    (3, 2, 0),
+    (4, 0, 4),
+    (4, 2, 1),
+    (5, 1, 4),
+    (5, 2, 2),
+    (6, 0, 6),
+    (6, 1, 5),
+    (6, 2, 3),
+];
+
+/// The monomials c_t of [`TERMS`] at a point.
+#[inline]
+fn term_coefficients(p: [f64; 3]) -> [f64; 12] {
+    TERMS.map(|(_, _, mask)| (0..3).filter(|i| mask & (1 << i) != 0).map(|i| p[i]).product())
+}
+
+/// Row-major Σ_t c_t M_{μₜ} ⊗ e_{lₜ} (J from the moments of X, A from those of u).
+#[inline]
+fn at_point(m: &[[f64; 3]; 7], c: &[f64; 12]) -> [f64; 9] {
+    let mut out = [0.0; 9];
+    for (&(mu, l, _), &ct) in TERMS.iter().zip(c) {
+        for k in 0..3 {
+            out[3 * k + l] += ct * m[mu][k];
+        }
+    }
+    out
+}
+
+/// Σ_g s_g^α x_g for α = 0..8 over the eight points g (s_g = +1 in the coordinates of the
+/// bits set in g, −1 in the others): three butterfly stages (hi + lo, hi − lo).
+#[inline(always)]
+fn hadamard8(x: [f64; 8]) -> [f64; 8] {
+    let y = [x[1] + x[0], x[1] - x[0], x[3] + x[2], x[3] - x[2], x[5] + x[4], x[5] - x[4], x[7] + x[6], x[7] - x[6]];
+    let z = [y[2] + y[0], y[3] + y[1], y[2] - y[0], y[3] - y[1], y[6] + y[4], y[7] + y[5], y[6] - y[4], y[7] - y[5]];
+    [z[4] + z[0], z[5] + z[1], z[6] + z[2], z[7] + z[3], z[4] - z[0], z[5] - z[1], z[6] - z[2], z[7] - z[3]]
+}
+
+/// The terms of each moment μ: `TERMS[MOMENT_TERMS[μ].0..MOMENT_TERMS[μ].1]`.
+const MOMENT_TERMS: [(usize, usize); 7] = [(0, 1), (1, 2), (2, 4), (4, 5), (5, 7), (7, 9), (9, 12)];
+
+/// The node values (positions, directors) of one coordinate's derivative in its seven
+/// moments (P₁, P₂, P₃, D₀, …, D₃): [`nodes4`] of (0, r_P₁, r_P₂, r_P₃) and of r_D.
+#[inline]
+fn to_nodes(v: &[f64; 7]) -> ([f64; 4], [f64; 4]) {
+    let (c, e) = (v[0] + v[1], v[0] - v[1]);
+    ([v[2] - c, e - v[2], c + v[2], -e - v[2]], nodes4([v[3], v[4], v[5], v[6]]))
+}
+
 /// Step energy with its exact gradient (48) and Hessian (48×48 row-major, symmetric) in
 /// (x_prev, x_cur). `None` if det J ≤ 0 at a Gauss point of x_prev.
 ///
-/// The (A, J) Hessians hφ± of the two Gauss points ζ = ±g over each (ξ, η) are chained
-/// through G together: a director's G is G⁰ ± g G¹ with G⁰ = (0, 0, Nₐ) and
-/// G¹ = (∂Nₐ/∂ξ, ∂Nₐ/∂η, 0), a position's G⁰ = (∂Nₐ/∂ξ, ∂Nₐ/∂η, 0) has no G¹, so
+/// J and A are linear in the 21 moments of X = x_prev and of u = x_cur − x_prev
+/// (`field_moments`), with the coefficients c_t of `TERMS`, so the derivatives are summed in those 42
+/// moments (index 6μ + 3f + k: moment μ, field f = u, X, coordinate k):
 ///
-///   Σ± 𝒢±ᵀ hφ± 𝒢± = [𝒢⁰; g𝒢¹]ᵀ [[S, D], [D, S]] [𝒢⁰; g𝒢¹],  S = hφ₊ + hφ₋, D = hφ₊ − hφ₋,
+///   R[(μ, f, k), (ν, f', m)] = Σ_g Σ_{t ∈ μ, t' ∈ ν} c_t c_t' hφ_g[(f, k, lₜ), (f', m, lₜ')].
 ///
-/// where g𝒢¹ keeps only its 12 non-zero rows (l < 2). Each coordinate then meets 2
-/// (position) or 3 (director) rows of the stacked map instead of 4 or 6, which halves the
-/// outer product; only its upper triangle is formed, mirrored at the end. S and D are first
-/// taken from (A, J) to (α, β) = (G x_prev, G x_cur) (A = β − α, J = α), so the product
-/// lands in (x_prev, x_cur) directly.
+/// At the Gauss points g·(s_ξ, s_η, s_ζ) (s = ±1, g = 1/√3), c_t c_t' is g^(deg t + deg t')
+/// times the sign monomial s^(mask t xor mask t'), so R needs only the eight Hadamard sums
+/// S_α = Σ_g s_g^α hφ_g of the point Hessians; with those in the order
+/// [`BY_COLUMNS`](super::density::BY_COLUMNS) (grouped by the column l), each (t, t') adds
+/// one 6×6 block of an S_α to one of R. R is then taken to the moments of (x_prev, x_cur)
+/// (u = x_cur − x_prev, X = x_prev) and expanded to the nodes by the ±1 patterns of
+/// `nodes4` on both sides, with the ¼·¼ of the moments.
 pub fn step_energy_derivatives(
     x_prev: &[f64],
     x_cur: &[f64],
@@ -306,73 +380,121 @@ pub fn step_energy_derivatives(
     hess: &mut [f64],
 ) -> Option<f64> {
     const N: usize = 2 * DOFS;
-    /// Rows of the stacked map: 9p + 3k + l for 𝒢⁰, 18 + 6p + 2k + l (l < 2) for g𝒢¹.
-    const R: usize = 30;
-    let zg = GAUSS_ABSCISSA;
-    let u = displacement(x_prev, x_cur);
-    let mut gux = [0.0; N];
-    let hess = &mut hess[..N * N];
-    hess.fill(0.0);
+    const M: usize = 42;
+    let mx = field_moments(x_prev);
+    let mc = field_moments(x_cur);
+    let mu_: [[f64; 3]; 7] = std::array::from_fn(|b| std::array::from_fn(|k| mc[b][k] - mx[b][k]));
     let mut e = 0.0;
+    // ρ: the gradient in the moments of (u, X).
+    let mut rho = [0.0; M];
     let mut gphi = [0.0; 18];
-    let mut hp = [0.0; 18 * 18];
-    let mut hm = [0.0; 18 * 18];
-    let mut t = [[0.0; N]; R];
-    for &[xi, eta] in &GAUSS_POINTS {
-        for (zeta, h) in [(-zg, &mut hm), (zg, &mut hp)] {
-            let GaussPoint { g, j, a } = gauss_kinematics(x_prev, &u, xi, eta, zeta)?;
-            e += phi_grad_hess(&a, &j, lam, mu, &mut gphi, h);
-            accumulate_gradient(&gphi, &g, &mut gux);
+    // The point Hessians (upper triangles); point i has +g in the coordinates of its set bits.
+    let mut hp = [[0.0; 324]; 8];
+    for (p, h) in gauss_points().into_iter().zip(hp.iter_mut()) {
+        let c = term_coefficients(p);
+        let j = at_point(&mx, &c);
+        if det3(&j).partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
+            return None;
         }
-        let sum = to_prev_cur_hessian(&hp, &hm, 1.0);
-        let dif = to_prev_cur_hessian(&hp, &hm, -1.0);
-        let n = shape_functions(xi, eta);
-        let gn = shape_derivatives(xi, eta);
-        let gz = gn.map(|[x, y]| [zg * x, zg * y]);
-        // t[r][(q, w, m)] = Σ_s K[r][s] 𝒢[s][(q, w, m)], K = [[S, D], [D, S]].
-        for (r, tr) in t.iter_mut().enumerate() {
-            let (r0, first) =
-                if r < 18 { (r, true) } else { (9 * ((r - 18) / 6) + 3 * ((r - 18) % 6 / 2) + r % 2, false) };
-            let (k0, k1) = if first { (&sum, &dif) } else { (&dif, &sum) };
-            let (a0, a1) = (&k0[18 * r0..18 * r0 + 18], &k1[18 * r0..18 * r0 + 18]);
-            for q in 0..2 {
-                for a in 0..4 {
-                    for m in 0..3 {
-                        let c = 9 * q + 3 * m;
-                        let col = DOFS * q + 6 * a + m;
-                        tr[col] = a0[c] * gn[a][0] + a0[c + 1] * gn[a][1];
-                        tr[col + 3] = a0[c + 2] * n[a] + a1[c] * gz[a][0] + a1[c + 1] * gz[a][1];
-                    }
-                }
+        let a = at_point(&mu_, &c);
+        e += phi_grad_hess_upper_by_columns(&a, &j, lam, mu, &mut gphi, h);
+        // φ index 9f + 3k + l = 3β + l with β = 3f + k.
+        for (&(m, l, _), &ct) in TERMS.iter().zip(&c) {
+            for b in 0..6 {
+                rho[6 * m + b] += ct * gphi[3 * b + l];
             }
         }
-        // hess[row][c] += Σ_r 𝒢[r][row] t[r][c] for c ≥ row = (p, v, k).
-        for p in 0..2 {
-            for a in 0..4 {
-                for k in 0..3 {
-                    let (r0, r1) = (9 * p + 3 * k, 18 + 6 * p + 2 * k);
-                    let row = DOFS * p + 6 * a + k;
-                    let (t0, t1) = (&t[r0][row..], &t[r0 + 1][row..]);
-                    let out = &mut hess[row * N + row..(row + 1) * N];
-                    let (g0, g1) = (gn[a][0], gn[a][1]);
-                    for ((o, x), y) in out.iter_mut().zip(t0).zip(t1) {
-                        *o += g0 * x + g1 * y;
+    }
+    // Hadamard sums in place: hp[α] = Σ_g s_g^α hφ_g (s = +1 where the point's bit is set),
+    // then the lower triangles.
+    for r in 0..18 {
+        for i in 18 * r + r..18 * r + 18 {
+            let x: [f64; 8] = std::array::from_fn(|g| hp[g][i]);
+            for (h, y) in hp.iter_mut().zip(hadamard8(x)) {
+                h[i] = y;
+            }
+        }
+    }
+    for s in hp.iter_mut() {
+        for r in 1..18 {
+            for c in 0..r {
+                s[18 * r + c] = s[18 * c + r];
+            }
+        }
+    }
+    // R (with the ¼·¼ of the expansions): blocks μ ≤ ν summed, the others mirrored.
+    let g = GAUSS_ABSCISSA;
+    let deg = |mask: usize| (mask & 1) + (mask >> 1 & 1) + (mask >> 2);
+    let weight: [[f64; 12]; 12] =
+        std::array::from_fn(|t| std::array::from_fn(|u| 0.0625 * g.powi((deg(TERMS[t].2) + deg(TERMS[u].2)) as i32)));
+    let mut r = [[0.0; M]; M];
+    for m1 in 0..7 {
+        for m2 in m1..7 {
+            for b1 in 0..6 {
+                let mut acc = [0.0; 6];
+                for t in MOMENT_TERMS[m1].0..MOMENT_TERMS[m1].1 {
+                    let (_, l1, k1) = TERMS[t];
+                    for u in MOMENT_TERMS[m2].0..MOMENT_TERMS[m2].1 {
+                        let (_, l2, k2) = TERMS[u];
+                        let w = weight[t][u];
+                        let row = &hp[k1 ^ k2][18 * (6 * l1 + b1) + 6 * l2..][..6];
+                        for (x, y) in acc.iter_mut().zip(row) {
+                            *x += w * y;
+                        }
                     }
-                    let row = row + 3;
-                    let (t0, t1, t2) = (&t[r0 + 2][row..], &t[r1][row..], &t[r1 + 1][row..]);
-                    let out = &mut hess[row * N + row..(row + 1) * N];
-                    let (g0, g1, g2) = (n[a], gz[a][0], gz[a][1]);
-                    for (((o, x), y), z) in out.iter_mut().zip(t0).zip(t1).zip(t2) {
-                        *o += g0 * x + g1 * y + g2 * z;
+                }
+                r[6 * m1 + b1][6 * m2..6 * m2 + 6].copy_from_slice(&acc);
+            }
+            if m2 > m1 {
+                for b1 in 0..6 {
+                    for b2 in 0..6 {
+                        r[6 * m2 + b2][6 * m1 + b1] = r[6 * m1 + b1][6 * m2 + b2];
                     }
                 }
             }
         }
     }
-    to_prev_cur(&gux, grad);
-    for r in 1..N {
-        for c in 0..r {
-            hess[r * N + c] = hess[c * N + r];
+    // Per coordinate k: the columns of R's rows (μ, f, k) to the nodes of (x_prev, x_cur)
+    // (∂/∂x_prev = ∂/∂X − ∂/∂u, ∂/∂x_cur = ∂/∂u), then those rows the same way.
+    let hess = &mut hess[..N * N];
+    let mut cols = [[0.0; N]; 14];
+    for k in 0..3 {
+        for (i, out) in cols.iter_mut().enumerate() {
+            let row = &r[6 * (i / 2) + 3 * (i % 2) + k];
+            for m in 0..3 {
+                let cur: [f64; 7] = std::array::from_fn(|b| row[6 * b + m]);
+                let prev: [f64; 7] = std::array::from_fn(|b| row[6 * b + 3 + m] - cur[b]);
+                for (p, v) in [prev, cur].iter().enumerate() {
+                    let (pos, dir) = to_nodes(v);
+                    for a in 0..4 {
+                        out[DOFS * p + 6 * a + m] = pos[a];
+                        out[DOFS * p + 6 * a + 3 + m] = dir[a];
+                    }
+                }
+            }
+        }
+        for col in 0..N {
+            let cur: [f64; 7] = std::array::from_fn(|b| cols[2 * b][col]);
+            let prev: [f64; 7] = std::array::from_fn(|b| cols[2 * b + 1][col] - cur[b]);
+            for (p, v) in [prev, cur].iter().enumerate() {
+                let (pos, dir) = to_nodes(v);
+                for a in 0..4 {
+                    hess[(DOFS * p + 6 * a + k) * N + col] = pos[a];
+                    hess[(DOFS * p + 6 * a + 3 + k) * N + col] = dir[a];
+                }
+            }
+        }
+    }
+    // The gradient the same way, with ¼.
+    for k in 0..3 {
+        let cur: [f64; 7] = std::array::from_fn(|b| 0.25 * rho[6 * b + k]);
+        let prev: [f64; 7] = std::array::from_fn(|b| 0.25 * rho[6 * b + 3 + k] - cur[b]);
+        for (p, v) in [prev, cur].iter().enumerate() {
+            let (pos, dir) = to_nodes(v);
+            for a in 0..4 {
+                grad[DOFS * p + 6 * a + k] = pos[a];
+                grad[DOFS * p + 6 * a + 3 + k] = dir[a];
+            }
         }
     }
     Some(e)
@@ -380,9 +502,130 @@ pub fn step_energy_derivatives(
 
 #[cfg(all(test, not(target_arch = "wasm32")))]
 mod tests {
+    use super::super::density::previous;
     use super::super::dual::{Dual, Scalar};
     use super::*;
     use proptest::prelude::*;
+
+    /// hp + sign · hm, an (A, J) Hessian (18×18), in (α, β) = (G x_prev, G x_cur): A = β − α
+    /// and J = α, so H_αα = H_AA − H_AJ − H_JA + H_JJ, H_αβ = H_JA − H_AA, H_βα = H_AJ − H_AA,
+    /// H_ββ = H_AA.
+    #[inline]
+    fn to_prev_cur_hessian(hp: &[f64; 18 * 18], hm: &[f64; 18 * 18], sign: f64) -> [f64; 18 * 18] {
+        let mut out = [0.0; 18 * 18];
+        for r in 0..9 {
+            let (a, j) = (18 * r, 18 * (9 + r));
+            let (pa, pj, ma, mj) = (&hp[a..a + 18], &hp[j..j + 18], &hm[a..a + 18], &hm[j..j + 18]);
+            let (oa, oj) = out.split_at_mut(j);
+            let (oa, oj) = (&mut oa[a..a + 18], &mut oj[..18]);
+            for c in 0..9 {
+                let aa = pa[c] + sign * ma[c];
+                let aj = pa[9 + c] + sign * ma[9 + c];
+                let ja = pj[c] + sign * mj[c];
+                let jj = pj[9 + c] + sign * mj[9 + c];
+                oa[c] = aa - aj - ja + jj;
+                oa[9 + c] = ja - aa;
+                oj[c] = aj - aa;
+                oj[9 + c] = aa;
+            }
+        }
+        out
+    }
+
+    /// [`step_energy_derivatives`] as it was before the moments (the reference it is compared
+    /// with to round-off), on the density of [`previous::phi_grad_hess`].
+    ///
+    /// The (A, J) Hessians hφ± of the two Gauss points ζ = ±g over each (ξ, η) are chained
+    /// through G together: a director's G is G⁰ ± g G¹ with G⁰ = (0, 0, Nₐ) and
+    /// G¹ = (∂Nₐ/∂ξ, ∂Nₐ/∂η, 0), a position's G⁰ = (∂Nₐ/∂ξ, ∂Nₐ/∂η, 0) has no G¹, so
+    ///
+    ///   Σ± 𝒢±ᵀ hφ± 𝒢± = [𝒢⁰; g𝒢¹]ᵀ [[S, D], [D, S]] [𝒢⁰; g𝒢¹],  S = hφ₊ + hφ₋, D = hφ₊ − hφ₋,
+    ///
+    /// where g𝒢¹ keeps only its 12 non-zero rows (l < 2). Each coordinate then meets 2
+    /// (position) or 3 (director) rows of the stacked map instead of 4 or 6, which halves the
+    /// outer product; only its upper triangle is formed, mirrored at the end. S and D are first
+    /// taken from (A, J) to (α, β) = (G x_prev, G x_cur) (A = β − α, J = α), so the product
+    /// lands in (x_prev, x_cur) directly.
+    fn previous_step_energy_derivatives(
+        x_prev: &[f64],
+        x_cur: &[f64],
+        lam: f64,
+        mu: f64,
+        grad: &mut [f64],
+        hess: &mut [f64],
+    ) -> Option<f64> {
+        const N: usize = 2 * DOFS;
+        /// Rows of the stacked map: 9p + 3k + l for 𝒢⁰, 18 + 6p + 2k + l (l < 2) for g𝒢¹.
+        const R: usize = 30;
+        let zg = GAUSS_ABSCISSA;
+        let u = displacement(x_prev, x_cur);
+        let mut gux = [0.0; N];
+        let hess = &mut hess[..N * N];
+        hess.fill(0.0);
+        let mut e = 0.0;
+        let mut gphi = [0.0; 18];
+        let mut hp = [0.0; 18 * 18];
+        let mut hm = [0.0; 18 * 18];
+        let mut t = [[0.0; N]; R];
+        for &[xi, eta] in &GAUSS_POINTS {
+            for (zeta, h) in [(-zg, &mut hm), (zg, &mut hp)] {
+                let GaussPoint { g, j, a } = gauss_kinematics(x_prev, &u, xi, eta, zeta)?;
+                e += previous::phi_grad_hess(&a, &j, lam, mu, &mut gphi, h);
+                accumulate_gradient(&gphi, &g, &mut gux);
+            }
+            let sum = to_prev_cur_hessian(&hp, &hm, 1.0);
+            let dif = to_prev_cur_hessian(&hp, &hm, -1.0);
+            let n = shape_functions(xi, eta);
+            let gn = shape_derivatives(xi, eta);
+            let gz = gn.map(|[x, y]| [zg * x, zg * y]);
+            // t[r][(q, w, m)] = Σ_s K[r][s] 𝒢[s][(q, w, m)], K = [[S, D], [D, S]].
+            for (r, tr) in t.iter_mut().enumerate() {
+                let (r0, first) =
+                    if r < 18 { (r, true) } else { (9 * ((r - 18) / 6) + 3 * ((r - 18) % 6 / 2) + r % 2, false) };
+                let (k0, k1) = if first { (&sum, &dif) } else { (&dif, &sum) };
+                let (a0, a1) = (&k0[18 * r0..18 * r0 + 18], &k1[18 * r0..18 * r0 + 18]);
+                for q in 0..2 {
+                    for a in 0..4 {
+                        for m in 0..3 {
+                            let c = 9 * q + 3 * m;
+                            let col = DOFS * q + 6 * a + m;
+                            tr[col] = a0[c] * gn[a][0] + a0[c + 1] * gn[a][1];
+                            tr[col + 3] = a0[c + 2] * n[a] + a1[c] * gz[a][0] + a1[c + 1] * gz[a][1];
+                        }
+                    }
+                }
+            }
+            // hess[row][c] += Σ_r 𝒢[r][row] t[r][c] for c ≥ row = (p, v, k).
+            for p in 0..2 {
+                for a in 0..4 {
+                    for k in 0..3 {
+                        let (r0, r1) = (9 * p + 3 * k, 18 + 6 * p + 2 * k);
+                        let row = DOFS * p + 6 * a + k;
+                        let (t0, t1) = (&t[r0][row..], &t[r0 + 1][row..]);
+                        let out = &mut hess[row * N + row..(row + 1) * N];
+                        let (g0, g1) = (gn[a][0], gn[a][1]);
+                        for ((o, x), y) in out.iter_mut().zip(t0).zip(t1) {
+                            *o += g0 * x + g1 * y;
+                        }
+                        let row = row + 3;
+                        let (t0, t1, t2) = (&t[r0 + 2][row..], &t[r1][row..], &t[r1 + 1][row..]);
+                        let out = &mut hess[row * N + row..(row + 1) * N];
+                        let (g0, g1, g2) = (n[a], gz[a][0], gz[a][1]);
+                        for (((o, x), y), z) in out.iter_mut().zip(t0).zip(t1).zip(t2) {
+                            *o += g0 * x + g1 * y + g2 * z;
+                        }
+                    }
+                }
+            }
+        }
+        to_prev_cur(&gux, grad);
+        for r in 1..N {
+            for c in 0..r {
+                hess[r * N + c] = hess[c * N + r];
+            }
+        }
+        Some(e)
+    }
 
     /// Energy, gradient and Hessian by dual numbers through φ and the chain rule written
     /// out entry by entry: ∂A/∂x_cur = G, ∂A/∂x_prev = −G, ∂J/∂x_prev = G.
@@ -423,43 +666,83 @@ mod tests {
         (e, grad, hess)
     }
 
+    /// A jittered curved element with tilted directors, turned by the rotation θ about
+    /// `axis`, and a current configuration 0.2 r away (`r`: 48 values in [−1, 1]); `None`
+    /// if the axis is too short or det J ≤ 10⁻³ somewhere. `thin` scales the directors.
+    fn element(r: &[f64], axis: [f64; 3], theta: f64, thin: f64) -> Option<([f64; DOFS], Vec<f64>)> {
+        let n = (axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]).sqrt();
+        if n <= 1e-2 {
+            return None;
+        }
+        let k = axis.map(|v| v / n);
+        let (c, s) = (theta.cos(), theta.sin());
+        let rot = |v: [f64; 3]| {
+            let kv = k[0] * v[0] + k[1] * v[1] + k[2] * v[2];
+            let cr = [k[1] * v[2] - k[2] * v[1], k[2] * v[0] - k[0] * v[2], k[0] * v[1] - k[1] * v[0]];
+            [0, 1, 2].map(|i| v[i] * c + cr[i] * s + k[i] * kv * (1.0 - c))
+        };
+        let mut xp = [0.0; DOFS];
+        for (a, [px, py]) in [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]].into_iter().enumerate() {
+            let q = &r[6 * a..6 * a + 6];
+            xp[6 * a..6 * a + 3].copy_from_slice(&rot([px + 0.3 * q[0], py + 0.3 * q[1], 0.4 * q[2]]));
+            let d = [0.05 * q[3], 0.05 * q[4], 0.1 + 0.04 * q[5]].map(|v| thin * v);
+            xp[6 * a + 3..6 * a + 6].copy_from_slice(&rot(d));
+        }
+        if min_gauss_det(&xp) <= 1e-3 * thin {
+            return None;
+        }
+        let xc = xp.iter().zip(&r[24..]).map(|(a, b)| a + 0.2 * b).collect();
+        Some((xp, xc))
+    }
+
+    /// Largest |x − y| over the largest |y|.
+    fn rel_err(x: &[f64], y: &[f64]) -> f64 {
+        let scale = y.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        x.iter().zip(y).fold(0.0f64, |m, (u, v)| m.max((u - v).abs())) / scale
+    }
+
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(24))]
 
-        /// A jittered curved element with tilted directors, turned by an arbitrary rotation.
         #[test]
         fn derivatives_match_the_dual_number_chain_rule(
             r in prop::collection::vec(-1.0f64..1.0, 48),
             axis in prop::array::uniform3(-1.0f64..1.0),
             theta in -3.1f64..3.1,
         ) {
-            let n = (axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]).sqrt();
-            prop_assume!(n > 1e-2);
-            let k = axis.map(|v| v / n);
-            let (c, s) = (theta.cos(), theta.sin());
-            let rot = |v: [f64; 3]| {
-                let kv = k[0] * v[0] + k[1] * v[1] + k[2] * v[2];
-                let cr = [k[1] * v[2] - k[2] * v[1], k[2] * v[0] - k[0] * v[2], k[0] * v[1] - k[1] * v[0]];
-                [0, 1, 2].map(|i| v[i] * c + cr[i] * s + k[i] * kv * (1.0 - c))
-            };
-            let mut xp = [0.0; DOFS];
-            for (a, [px, py]) in [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]].into_iter().enumerate() {
-                let q = &r[6 * a..6 * a + 6];
-                xp[6 * a..6 * a + 3].copy_from_slice(&rot([px + 0.3 * q[0], py + 0.3 * q[1], 0.4 * q[2]]));
-                xp[6 * a + 3..6 * a + 6].copy_from_slice(&rot([0.05 * q[3], 0.05 * q[4], 0.1 + 0.04 * q[5]]));
-            }
-            prop_assume!(min_gauss_det(&xp) > 1e-3);
-            let xc: Vec<f64> = xp.iter().zip(&r[24..]).map(|(a, b)| a + 0.2 * b).collect();
+            let Some((xp, xc)) = element(&r, axis, theta, 1.0) else { return Err(TestCaseError::reject("degenerate")) };
             let (mut g, mut h) = ([0.0; 2 * DOFS], vec![0.0; 4 * DOFS * DOFS]);
             let e = step_energy_derivatives(&xp, &xc, 1.1, 0.7, &mut g, &mut h).unwrap();
             let (e0, g0, h0) = reference(&xp, &xc, 1.1, 0.7);
-            let err = |x: &[f64], y: &[f64]| {
-                let scale = y.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-                x.iter().zip(y).fold(0.0f64, |m, (u, v)| m.max((u - v).abs())) / scale
-            };
             prop_assert!((e - e0).abs() <= 1e-12 * e0.abs());
-            prop_assert!(err(&g, &g0) <= 1e-10, "gradient: {}", err(&g, &g0));
-            prop_assert!(err(&h, &h0) <= 1e-10, "Hessian: {}", err(&h, &h0));
+            prop_assert!(rel_err(&g, &g0) <= 1e-10, "gradient: {}", rel_err(&g, &g0));
+            prop_assert!(rel_err(&h, &h0) <= 1e-10, "Hessian: {}", rel_err(&h, &h0));
+        }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(400))]
+
+        /// The moment form equals the chain through G at each Gauss point on the previous
+        /// density to round-off, on thick and thin (directors down to 1 %) elements and
+        /// any ν.
+        #[test]
+        fn moment_form_matches_the_previous_chain_through_g(
+            r in prop::collection::vec(-1.0f64..1.0, 48),
+            axis in prop::array::uniform3(-1.0f64..1.0),
+            theta in -3.1f64..3.1,
+            thin in prop::sample::select(vec![1.0, 0.3, 0.01]),
+            nu in -0.9f64..0.49,
+        ) {
+            let Some((xp, xc)) = element(&r, axis, theta, thin) else { return Err(TestCaseError::reject("degenerate")) };
+            let (lam, mu) = crate::Material::new(1.3, nu).unwrap().lame_3d();
+            let (mut g, mut h) = ([0.0; 2 * DOFS], vec![0.0; 4 * DOFS * DOFS]);
+            let (mut g0, mut h0) = ([0.0; 2 * DOFS], vec![0.0; 4 * DOFS * DOFS]);
+            let e = step_energy_derivatives(&xp, &xc, lam, mu, &mut g, &mut h).unwrap();
+            let e0 = previous_step_energy_derivatives(&xp, &xc, lam, mu, &mut g0, &mut h0).unwrap();
+            prop_assert!((e - e0).abs() <= 1e-12 * e0.abs(), "energy {e} vs {e0}");
+            prop_assert!(rel_err(&g, &g0) <= 1e-12, "gradient: {}", rel_err(&g, &g0));
+            prop_assert!(rel_err(&h, &h0) <= 1e-12, "Hessian: {}", rel_err(&h, &h0));
         }
     }
 }
