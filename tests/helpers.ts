@@ -1,6 +1,6 @@
 // Shared helpers for the end-to-end tests.
 import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
-import { expect, type Page } from '@playwright/test';
+import { expect, type Locator, type Page } from '@playwright/test';
 
 export const ARTIFACTS = 'tests/artifacts';
 mkdirSync(ARTIFACTS, { recursive: true });
@@ -31,6 +31,18 @@ export function watchProblems(page: Page): string[] {
 /** Wait until at least `n` full solves were accepted. */
 export async function solved(page: Page, n = 1, timeout = 20_000): Promise<void> {
   await page.waitForFunction((n) => (window.__morph?.solves ?? 0) >= n, n, { timeout });
+}
+
+/** The bounding box of `loc` once it is drawn: the editor redraws a pane when a live
+ * re-solve or its error arrives, and between the two drawings the element has no box. */
+export async function drawnBox(loc: Locator, timeout = 5_000): Promise<{ x: number; y: number; width: number; height: number }> {
+  const t0 = Date.now();
+  for (;;) {
+    const box = await loc.boundingBox();
+    if (box) return box;
+    if (Date.now() - t0 > timeout) throw new Error(`no box for ${loc} within ${timeout} ms`);
+    await loc.page().waitForTimeout(25);
+  }
 }
 
 export async function openApp(page: Page): Promise<void> {

@@ -2,7 +2,7 @@
 // without harm, editor hints, small screens, onboarding, accessibility, reload.
 import { readFileSync } from 'node:fs';
 import { expect, test, type Page } from '@playwright/test';
-import { ARTIFACTS, openApp, solidPng, solved } from './helpers';
+import { ARTIFACTS, drawnBox, openApp, solidPng, solved } from './helpers';
 
 const SIZES = [
   [1280, 800],
@@ -483,7 +483,7 @@ test('smaller things: plot labels, report fits, drag clamp, point size, preview 
   await page.mouse.down();
   await page.mouse.move(pane.x + pane.width + 300, pane.y - 200, { steps: 4 });
   await page.mouse.up();
-  const after = (await dot.boundingBox())!;
+  const after = await drawnBox(dot);
   expect(after.x + after.width / 2).toBeLessThanOrEqual(pane.x + pane.width);
   expect(after.y + after.height / 2).toBeGreaterThanOrEqual(pane.y);
   await page.click('[data-act=undo]');
