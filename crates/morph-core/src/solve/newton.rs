@@ -65,7 +65,8 @@ struct Factor<'p> {
     mem: MemBuffer,
     /// Which factor holds the last successful factorisation (a failed one overwrites it).
     valid: Precision,
-    /// Whether that factorisation was of H itself (μ = 0): only such a factor is kept.
+    /// Whether that factorisation was of H itself (μ = 0): only such a factor preconditions
+    /// CG steps before a factorisation is tried, and only such a factor is kept.
     undamped: bool,
     par: Par,
 }
@@ -562,8 +563,6 @@ pub fn minimize(
     let mut p = vec![0.0; n];
     let mut x_new = vec![0.0; n];
     let mut mu_reg = 0.0f64;
-    // A kept factor (an earlier solve's, at μ = 0) is tried as a CG preconditioner first.
-    let mut factor_undamped = matches!(&inner, Inner::Direct(f) if f.valid != Precision::None);
     let mut ncg = NewtonCg::new(n);
     let mut last = (f64::INFINITY, f64::INFINITY);
     for it in 0..s.max_iterations {
@@ -600,7 +599,7 @@ pub fn minimize(
         // With the model trusted (μ = 0), first try conjugate gradients preconditioned by
         // the last factorisation; a failure costs at most half a factorisation's work.
         let mut try_cg =
-            mu_reg == 0.0 && factor_undamped && matches!(&inner, Inner::Direct(f) if f.valid != Precision::None);
+            mu_reg == 0.0 && matches!(&inner, Inner::Direct(f) if f.valid != Precision::None && f.undamped);
         // Below √rtol·U the stop after a full step may apply: solve to 1 % of rtol·U.
         let tight = (s.rtol.sqrt() * e.abs(), 1e-2 * (s.rtol * e.abs()).max(s.atol));
         for _attempt in 0..40 {
@@ -639,8 +638,7 @@ pub fn minimize(
                         mu_reg = (mu_reg * 10.0).max(MU_MIN);
                         continue;
                     }
-                    factor_undamped = mu_reg == 0.0;
-                    factor.undamped = factor_undamped;
+                    factor.undamped = mu_reg == 0.0;
                     match newton_cg(factor, pattern, &values, shift, &g, &mut p, &mut ncg, tight, SINGLE_MAX_ITERATIONS)
                     {
                         Ok((k, cg_exact)) => {
@@ -670,8 +668,7 @@ pub fn minimize(
                         mu_reg = (mu_reg * 10.0).max(MU_MIN);
                         continue;
                     }
-                    factor_undamped = mu_reg == 0.0;
-                    factor.undamped = factor_undamped;
+                    factor.undamped = mu_reg == 0.0;
                 }
             }
             let slope = dot(&g, &p);
