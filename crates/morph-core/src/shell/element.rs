@@ -26,7 +26,9 @@
 
 use super::density::phi_grad_hess_upper_by_columns;
 use super::dual::Scalar;
-use crate::quad::{shape_derivatives, shape_functions, GAUSS_ABSCISSA, GAUSS_POINTS};
+use crate::quad::{
+    expand, moment_nodes, node_moments, shape_derivatives, shape_functions, GAUSS_ABSCISSA, GAUSS_POINTS,
+};
 
 /// Coordinates per node: position (3) and director (3).
 pub const NODE_DOFS: usize = 6;
@@ -260,24 +262,8 @@ pub fn step_energy_gradient(x_prev: &[f64], x_cur: &[f64], lam: f64, mu: f64, gr
     Some(e)
 }
 
-/// m_β = Σₐ wₐ,β vₐ (β = 0..3) of four node values, wₐ = (1, ξₐ, ηₐ, ξₐηₐ) at the nodes
-/// (−1,−1), (1,−1), (1,1), (−1,1).
-#[inline]
-fn moments4(v: [f64; 4]) -> [f64; 4] {
-    let (s02, s13) = (v[0] + v[2], v[1] + v[3]);
-    [s02 + s13, (v[1] + v[2]) - (v[0] + v[3]), (v[2] + v[3]) - (v[0] + v[1]), s02 - s13]
-}
-
-/// Σ_β wₐ,β r_β (a = 0..3): the node values of a derivative whose coefficients in the
-/// [`moments4`] are r (the transpose of [`moments4`]; each node meets each r_β once, ±1).
-#[inline]
-fn nodes4(r: [f64; 4]) -> [f64; 4] {
-    let (a, b, c, e) = (r[0] + r[3], r[0] - r[3], r[1] + r[2], r[1] - r[2]);
-    [a - c, b + e, a + c, b - e]
-}
-
 /// The moments through which a field's 24 node values enter Σ_v V_v ⊗ G_v: ¼ of the
-/// [`moments4`] of each coordinate, the positions' P₁, P₂, P₃ and the directors' D₀, D₁,
+/// [`node_moments`] of each coordinate, the positions' P₁, P₂, P₃ and the directors' D₀, D₁,
 /// D₂, D₃ (`[μ][k]` in that order; P₀ is a translation, which G does not see). Since
 /// Σₐ Nₐ vₐ = m₀ + ξ m₁ + η m₂ + ξη m₃ and Σₐ ∂Nₐ/∂ξ vₐ = m₁ + η m₃,
 ///
@@ -288,8 +274,8 @@ fn nodes4(r: [f64; 4]) -> [f64; 4] {
 fn field_moments(v: &[f64]) -> [[f64; 3]; 7] {
     let mut out = [[0.0; 3]; 7];
     for k in 0..3 {
-        let p = moments4([0, 1, 2, 3].map(|a| 0.25 * v[6 * a + k]));
-        let d = moments4([0, 1, 2, 3].map(|a| 0.25 * v[6 * a + 3 + k]));
+        let p = node_moments([0, 1, 2, 3].map(|a| 0.25 * v[6 * a + k]));
+        let d = node_moments([0, 1, 2, 3].map(|a| 0.25 * v[6 * a + 3 + k]));
         for b in 0..3 {
             out[b][k] = p[1 + b];
         }
@@ -348,11 +334,11 @@ fn hadamard8(x: [f64; 8]) -> [f64; 8] {
 const MOMENT_TERMS: [(usize, usize); 7] = [(0, 1), (1, 2), (2, 4), (4, 5), (5, 7), (7, 9), (9, 12)];
 
 /// The node values (positions, directors) of one coordinate's derivative in its seven
-/// moments (P₁, P₂, P₃, D₀, …, D₃): [`nodes4`] of (0, r_P₁, r_P₂, r_P₃) and of r_D.
+/// moments (P₁, P₂, P₃, D₀, …, D₃): [`moment_nodes`] of (0, r_P₁, r_P₂, r_P₃) (that is,
+/// [`expand`]) and of r_D.
 #[inline]
 fn to_nodes(v: &[f64; 7]) -> ([f64; 4], [f64; 4]) {
-    let (c, e) = (v[0] + v[1], v[0] - v[1]);
-    ([v[2] - c, e - v[2], c + v[2], -e - v[2]], nodes4([v[3], v[4], v[5], v[6]]))
+    (expand([v[0], v[1], v[2]]), moment_nodes([v[3], v[4], v[5], v[6]]))
 }
 
 /// Step energy with its exact gradient (48) and Hessian (48×48 row-major, symmetric) in
@@ -370,7 +356,7 @@ fn to_nodes(v: &[f64; 7]) -> ([f64; 4], [f64; 4]) {
 /// [`BY_COLUMNS`](super::density::BY_COLUMNS) (grouped by the column l), each (t, t') adds
 /// one 6×6 block of an S_α to one of R. R is then taken to the moments of (x_prev, x_cur)
 /// (u = x_cur − x_prev, X = x_prev) and expanded to the nodes by the ±1 patterns of
-/// `nodes4` on both sides, with the ¼·¼ of the moments.
+/// `moment_nodes` on both sides, with the ¼·¼ of the moments.
 pub fn step_energy_derivatives(
     x_prev: &[f64],
     x_cur: &[f64],
