@@ -77,30 +77,36 @@ test('disk → vase: solved in the worker, U shown, plays; the last frame looks 
   await expect(page.locator('[data-demo=vase]')).toHaveAttribute('aria-pressed', 'true');
   // While it solves: a coarse ladder level's path plays (its own frame count), labelled.
   // The drawn frame must change under one and the same level, before the final result.
-  await page.waitForFunction(
-    () => {
-      const d = window.__view3d;
-      const p = d.preview;
-      if (!p || p.cancelled || d.solves > 0 || p.nFrames >= 65) return false;
-      const w = window as unknown as { __seen?: { steps: number; frame: number } };
-      if (w.__seen?.steps !== p.steps) {
-        w.__seen = { steps: p.steps, frame: d.frame };
-        return false;
-      }
-      return d.frame !== w.__seen.frame;
-    },
-    null,
-    { polling: 50, timeout: 40_000 },
-  );
-  const during = await page.evaluate(() => ({
-    solves: window.__view3d.solves,
-    preview: window.__view3d.preview,
-    frame: window.__view3d.frame,
-    pill: document.querySelector('#loading-text')?.textContent ?? '',
-    pillShown: !(document.querySelector<HTMLElement>('#loading')?.hidden ?? true),
-    label: document.querySelector('#frame-label')?.textContent ?? '',
-    playing: document.body.dataset.playing,
-  }));
+  // The state is read in the same tick as the condition: a later read can meet the next
+  // level's preview before its first frame (and label) is drawn.
+  const seen = await (
+    await page.waitForFunction(
+      () => {
+        const d = window.__view3d;
+        const p = d.preview;
+        if (!p || p.cancelled || d.solves > 0 || p.nFrames >= 65) return false;
+        const w = window as unknown as { __seen?: { steps: number; frame: number } };
+        if (w.__seen?.steps !== p.steps) {
+          w.__seen = { steps: p.steps, frame: d.frame };
+          return false;
+        }
+        if (d.frame === w.__seen.frame) return false;
+        return {
+          solves: d.solves,
+          preview: p,
+          frame: d.frame,
+          pill: document.querySelector('#loading-text')?.textContent ?? '',
+          pillShown: !(document.querySelector<HTMLElement>('#loading')?.hidden ?? true),
+          label: document.querySelector('#frame-label')?.textContent ?? '',
+          playing: document.body.dataset.playing,
+        };
+      },
+      null,
+      { polling: 50, timeout: 40_000 },
+    )
+  ).jsonValue();
+  if (!seen) throw new Error('waitForFunction resolved without the preview state');
+  const during = seen;
   // A still of the preview's middle frame (paused, so the canvas has caught up), then play on.
   await page.locator('#play').click();
   await page.evaluate(() => {
