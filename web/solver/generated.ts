@@ -51,6 +51,8 @@ export interface LevelReport {
   gradient_norm: number;
   /** Optimiser iterations at this level. */
   iterations: number;
+  /** Newton: iterations of the re-timing of this level's start (its frames slid along the start path in time to lower U where the start is uneven in time, as at a twist's snap), each one Hessian assembly; 0 for the other methods and where nothing was re-timed. Absent in files written before it was added. */
+  retime_iterations?: number;
   /** Steps per key segment at this level. */
   steps: number;
   /** Why the optimiser stopped: the convergence test passed; the iteration limit was reached; the line search could not decrease U any more (machine precision); nothing to optimise (every node fixed); (Newton) the gradient vanished at the problem's scale where the Hessian is not positive definite (a saddle or flat valley: first-order optimal, counted as converged, with a note). */

@@ -806,6 +806,7 @@ fn sample_solution(n_frames: usize) -> Solution {
                 iterations: 12,
                 factorizations: 13,
                 cg_iterations: 4,
+                retime_iterations: 3,
                 energy: 0.123,
                 gradient_norm: 1e-11,
                 time_ms: 1.5,
@@ -971,13 +972,15 @@ fn path_output_has_the_schema_fields() {
         let mut required = strings(&d["required"]);
         // Written always, optional in the schema: path files from before it lack it.
         if def == "levelReport" {
-            assert!(d["properties"].get("cg_iterations").is_some() && !required.contains(&"cg_iterations".into()));
-            required.push("cg_iterations".into());
+            for later in ["cg_iterations", "retime_iterations"] {
+                assert!(d["properties"].get(later).is_some() && !required.contains(&later.into()), "{later}");
+                required.push(later.into());
+            }
         }
         required.sort();
         let mut keys: Vec<String> = keys.into_iter().cloned().collect();
         keys.sort();
-        assert_eq!(keys, required, "{def}: serde writes exactly the required fields (and cg_iterations)");
+        assert_eq!(keys, required, "{def}: serde writes exactly the required fields (and the later ones)");
     }
     let stops = strings(&s["$defs"]["levelReport"]["properties"]["stop"]["enum"]);
     for stop in [StopReason::Converged, StopReason::MaxIterations, StopReason::LineSearchFailed, StopReason::NoUnknowns]

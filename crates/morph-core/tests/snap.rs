@@ -55,6 +55,10 @@ fn swirl_energies_match_the_reference_solver() {
     // swirl64 at 64 steps, to the reference solver's digits.
     let paper = solve_swirl("swirl64", 64, StepEnergy::Paper);
     assert!(rel(paper.energy, 0.0723769336734) < 1e-8, "swirl64 paper U = {:.13}", paper.energy);
+    // The snap's levels start re-timed (solve::retime), and the last one then needs few
+    // Newton iterations (13 from the extrapolated start alone).
+    let last = paper.report.levels.last().unwrap();
+    assert!(last.retime_iterations > 0 && last.iterations <= 8, "swirl64 at 64 steps: {last:?}");
     let sym = solve_swirl("swirl64", 64, StepEnergy::Symmetric);
     assert!(rel(sym.energy, 0.0740485941883) < 1e-8, "swirl64 symmetric U = {:.13}", sym.energy);
     assert!(sym.report.smoothness[0] < 1.1, "swirl64 symmetric: {}", sym.report.smoothness[0]);

@@ -7,7 +7,9 @@ use super::newton::NewtonSettings;
 use super::objective::Objective;
 use super::ordering;
 use super::scale::{MorphScale, Units};
-use super::{budget, gradient, lbfgs, newton, prolong, Init, IterInfo, LevelReport, Method, SolveReport, StopReason};
+use super::{
+    budget, gradient, lbfgs, newton, prolong, retime, Init, IterInfo, LevelReport, Method, SolveReport, StopReason,
+};
 use crate::baseline::arap::arap_path;
 use crate::clock::now_ms;
 use crate::element::{area_of, ElementKind};
@@ -469,8 +471,13 @@ fn run_levels(
             go
         };
         let pattern = (opts.method == Method::Newton).then(|| HessianPattern::new(mesh, frames, &fm));
+        let mut retimed = 0;
         let outcome = match (opts.method, &pattern) {
             (Method::Newton, Some(pattern)) => {
+                // A doubled level's start, re-timed where it is uneven in time.
+                if li > 0 {
+                    retimed = retime::retime(&mut obj, pattern, s, &problem.pins).iterations;
+                }
                 newton::minimize(&mut obj, pattern, &newton_settings, &mut stats, &mut cb)
             }
             (Method::Lbfgs, _) => lbfgs::minimize(&mut obj, &opts.first_order, &mut cb),
@@ -494,6 +501,7 @@ fn run_levels(
             iterations: outcome.iterations,
             factorizations: stats.factorizations,
             cg_iterations: stats.cg_iterations,
+            retime_iterations: retimed,
             energy: outcome.energy,
             gradient_norm: outcome.gradient_norm,
             time_ms: now_ms() - tl,

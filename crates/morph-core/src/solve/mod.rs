@@ -94,6 +94,9 @@ pub struct LevelReport {
     /// Newton: conjugate-gradient iterations preconditioned by an earlier factorisation
     /// (steps solved without factoring), 0 otherwise.
     pub cg_iterations: usize,
+    /// Newton: iterations of the re-timing of this level's start ([`retime`]), each one
+    /// Hessian assembly; 0 otherwise.
+    pub retime_iterations: usize,
     pub energy: f64,
     /// Euclidean norm of the gradient over the free coordinates at the end.
     pub gradient_norm: f64,
@@ -134,6 +137,7 @@ pub mod newton;
 pub mod objective;
 pub mod ordering;
 pub mod prolong;
+pub mod retime;
 pub mod scale;
 pub mod timegrid;
 

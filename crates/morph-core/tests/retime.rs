@@ -1,0 +1,186 @@
+//! The re-timing of a level's start (`solve::retime`): the time curve, U's derivatives in
+//! the frames' times against finite differences, what it does to a twist's start and to a
+//! smooth one, and the iterations it saves a twist's ladder.
+#![cfg(not(target_arch = "wasm32"))]
+
+mod common;
+use common::load_case;
+use morph_core::energy::{path_energy, FreeMap, Functional, HessianPattern, StepEnergy};
+use morph_core::path::{fixed_coordinates, insert_midpoints, Path};
+use morph_core::solve::objective::Objective;
+use morph_core::solve::retime::{retime, time_derivatives, TimeCurve, TimeWork, UNEVEN};
+use morph_core::solve::{solve, SolveOptions};
+use morph_core::Problem;
+
+/// A small deterministic generator (xorshift), for reproducible random data.
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> f64 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+#[test]
+fn the_time_curve_passes_through_its_frames_with_consistent_derivatives() {
+    let (m, steps) = (5, 6);
+    let mut rng = Rng(0x9e3779b97f4a7c15);
+    let knots: Vec<f64> = (0..(steps + 1) * m).map(|_| rng.next() - 0.5).collect();
+    let c = TimeCurve::new(&knots, m, steps);
+    let mut out = vec![0.0; m];
+    for i in 0..=steps {
+        c.eval(i as f64, 0, &mut out);
+        for k in 0..m {
+            assert!((out[k] - knots[i * m + k]).abs() < 1e-15, "C({i}) is not frame {i}");
+        }
+    }
+    // C′ and C″ against central differences, inside steps (C″ jumps at the knots).
+    let h = 1e-6;
+    let (mut lo, mut hi, mut d) = (vec![0.0; m], vec![0.0; m], vec![0.0; m]);
+    for _ in 0..20 {
+        let s = (rng.next() * steps as f64).clamp(0.01, steps as f64 - 0.01);
+        let s = if (s - s.round()).abs() < 2e-6 { s + 1e-3 } else { s };
+        for order in [1, 2] {
+            c.eval(s - h, order - 1, &mut lo);
+            c.eval(s + h, order - 1, &mut hi);
+            c.eval(s, order, &mut d);
+            for k in 0..m {
+                let fd = (hi[k] - lo[k]) / (2.0 * h);
+                assert!((fd - d[k]).abs() < 1e-6 * (1.0 + d[k].abs()), "order {order} at s = {s}: {fd} vs {}", d[k]);
+            }
+        }
+    }
+}
+
+#[test]
+fn unevenness_is_the_largest_ratio_of_consecutive_steps() {
+    // One coordinate moving by 1, 1, 3, 1 (ratio 3 either way round), and a still segment.
+    let knots = [0.0, 1.0, 2.0, 5.0, 6.0];
+    assert!((TimeCurve::new(&knots, 1, 4).unevenness() - 3.0).abs() < 1e-15);
+    assert_eq!(TimeCurve::new(&[2.0; 4], 1, 3).unevenness(), 1.0);
+}
+
+/// A level of `p` at `steps` per segment: its free map and the start `path` as an objective.
+fn level(p: &Problem, path: &Path, steps: usize) -> (FreeMap, Functional, Vec<usize>) {
+    let mesh = &p.mesh;
+    let is_key: Vec<bool> = (0..path.n_frames).map(|f| f % steps == 0).collect();
+    let fixed = fixed_coordinates(mesh, &p.pins);
+    let fm = FreeMap::new(mesh.n_nodes, mesh.node_dofs(), path.n_frames, &is_key, &fixed);
+    (fm, Functional::new(&p.material, mesh.kind, StepEnergy::Paper), fixed)
+}
+
+/// The optimum of `name` at `steps` with cubic midpoints inserted: the next level's start.
+fn doubled_start(name: &str, steps: usize) -> (Problem, Path) {
+    let p = load_case(name);
+    let opts = SolveOptions { steps: Some(steps), ..Default::default() };
+    let s = solve(&p, &opts, &mut |_| true).unwrap();
+    let start = insert_midpoints(&s.path, p.keys.len());
+    (p, start)
+}
+
+#[test]
+fn time_derivatives_match_finite_differences_of_the_energy() {
+    let (p, start) = doubled_start("scale/swirl16", 4);
+    let steps = 8;
+    let (fm, f, _) = level(&p, &start, steps);
+    let mesh = &p.mesh;
+    let m = mesh.node_dofs() * mesh.n_nodes;
+    let curve = TimeCurve::new(&start.coords, m, steps);
+    let curves = [curve];
+    let n_frames = start.n_frames;
+    let moving: Vec<bool> = (0..n_frames).map(|f| f % steps != 0).collect();
+    // Times off the knots (where C″ jumps), in order.
+    let s: Vec<f64> = (0..n_frames).map(|f| if moving[f] { f as f64 + 0.3 - 0.02 * f as f64 } else { 0.0 }).collect();
+    let at = |s: &[f64]| {
+        let mut coords = start.coords.clone();
+        for fr in (0..n_frames).filter(|&fr| moving[fr]) {
+            curves[0].eval(s[fr], 0, &mut coords[fr * m..(fr + 1) * m]);
+        }
+        coords
+    };
+    let energy = |s: &[f64]| path_energy(mesh, f, &at(s), n_frames).unwrap();
+    let mut obj = Objective::new(mesh, f, n_frames, &fm, at(&s));
+    let pattern = HessianPattern::new(mesh, n_frames, &fm);
+    let mut work = TimeWork::new(&obj, &pattern, &p.pins);
+    let d = time_derivatives(&mut obj, &pattern, &curves, (steps, &s, &moving), &mut work).unwrap();
+    assert!((d.energy - energy(&s)).abs() <= 1e-14 * d.energy);
+    let h = 1e-5;
+    let bump = |j: usize, by: f64| {
+        let mut t = s.clone();
+        t[j] += by;
+        t
+    };
+    let gradient_at = |t: &[f64]| {
+        let mut obj = Objective::new(mesh, f, n_frames, &fm, at(t));
+        let mut work = TimeWork::new(&obj, &pattern, &p.pins);
+        time_derivatives(&mut obj, &pattern, &curves, (steps, t, &moving), &mut work).unwrap().gradient
+    };
+    let scale = d.gradient.iter().fold(0.0f64, |a, g| a.max(g.abs()));
+    for j in (0..n_frames).filter(|&j| moving[j]) {
+        let fd = (energy(&bump(j, h)) - energy(&bump(j, -h))) / (2.0 * h);
+        assert!((fd - d.gradient[j]).abs() < 1e-6 * scale, "∂U/∂s{j}: {fd} vs {}", d.gradient[j]);
+        let (gp, gm) = (gradient_at(&bump(j, h)), gradient_at(&bump(j, -h)));
+        let fd_diag = (gp[j] - gm[j]) / (2.0 * h);
+        let hscale = d.diagonal.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        assert!((fd_diag - d.diagonal[j]).abs() < 1e-5 * hscale, "∂²U/∂s{j}²: {fd_diag} vs {}", d.diagonal[j]);
+        if j + 1 < n_frames && moving[j + 1] {
+            let fd_up = (gp[j + 1] - gm[j + 1]) / (2.0 * h);
+            assert!((fd_up - d.upper[j]).abs() < 1e-5 * hscale, "∂²U/∂s{j}∂s{}: {fd_up} vs {}", j + 1, d.upper[j]);
+        }
+    }
+}
+
+#[test]
+fn a_twists_start_is_re_timed_and_a_smooth_one_is_left_alone() {
+    // swirl64 at 64 steps, from its 32-step optimum's cubic midpoints: the snap halved.
+    let (p, start) = doubled_start("scale/swirl64", 32);
+    let steps = 64;
+    let (fm, f, _) = level(&p, &start, steps);
+    let m = p.mesh.node_dofs() * p.mesh.n_nodes;
+    assert!(TimeCurve::new(&start.coords, m, steps).unevenness() >= UNEVEN);
+    let mut obj = Objective::new(&p.mesh, f, start.n_frames, &fm, start.coords.clone());
+    let pattern = HessianPattern::new(&p.mesh, start.n_frames, &fm);
+    let stats = retime(&mut obj, &pattern, steps, &p.pins);
+    eprintln!("swirl64 at 64 steps: {stats:?}");
+    assert!(stats.iterations > 0);
+    assert!(stats.energy_after < 0.9 * stats.energy_before, "{stats:?}");
+    let e = path_energy(&p.mesh, f, &obj.coords, start.n_frames).unwrap();
+    assert!((e - stats.energy_after).abs() <= 1e-14 * e);
+    // Keys stay bit for bit; every frame still moves forward along the path.
+    let n_frames = start.n_frames;
+    assert_eq!(obj.coords[..m], start.coords[..m]);
+    assert_eq!(obj.coords[(n_frames - 1) * m..], start.coords[(n_frames - 1) * m..]);
+
+    // The bar is smooth in time: nothing to re-time, no assembly, the start unchanged.
+    let (p, start) = doubled_start("bar-arch", 16);
+    let (fm, f, _) = level(&p, &start, 32);
+    let mut obj = Objective::new(&p.mesh, f, start.n_frames, &fm, start.coords.clone());
+    let pattern = HessianPattern::new(&p.mesh, start.n_frames, &fm);
+    let stats = retime(&mut obj, &pattern, 32, &p.pins);
+    assert_eq!(stats.iterations, 0);
+    assert_eq!(obj.coords, start.coords);
+}
+
+#[test]
+fn pins_stay_exactly_where_they_are() {
+    // A twist with a pinned corner: the re-timed frames keep the pin bit for bit.
+    let (mut p, _) = doubled_start("scale/swirl16", 8);
+    p.pins = vec![0];
+    let opts = SolveOptions { steps: Some(8), ..Default::default() };
+    let s = solve(&p, &opts, &mut |_| true).unwrap();
+    let start = insert_midpoints(&s.path, p.keys.len());
+    let steps = 16;
+    let (fm, f, _) = level(&p, &start, steps);
+    let mut obj = Objective::new(&p.mesh, f, start.n_frames, &fm, start.coords.clone());
+    let pattern = HessianPattern::new(&p.mesh, start.n_frames, &fm);
+    let stats = retime(&mut obj, &pattern, steps, &p.pins);
+    assert!(stats.iterations > 0, "{stats:?}");
+    let m = p.mesh.node_dofs() * p.mesh.n_nodes;
+    let nd = p.mesh.node_dofs();
+    for fr in 0..start.n_frames {
+        assert_eq!(obj.coords[fr * m..fr * m + nd], start.coords[fr * m..fr * m + nd], "frame {fr}");
+    }
+}
