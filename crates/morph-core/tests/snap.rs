@@ -110,3 +110,30 @@ fn single_precision_solves_the_twist() {
     use morph_core::solve::newton::NewtonSettings;
     forced_solves_the_twist("single precision", |f| NewtonSettings { single_precision_flops: f, ..Default::default() });
 }
+
+/// A level whose start needs damping (a twist's) reaches it in fewer failed factorisations
+/// when its first raise of μ goes to the predecessor's damping (what the ladder passes on
+/// in `NewtonSettings::first_damping`), to the same optimum.
+#[test]
+fn a_twists_level_jumps_to_the_damping_its_predecessor_needed() {
+    let p = load_case("scale/swirl16");
+    let coarse = solve(&p, &SolveOptions { steps: Some(16), ..Default::default() }, &mut |_| true).unwrap();
+    let start = morph_core::path::insert_midpoints(&coarse.path, p.keys.len());
+    let run = |first_damping: f64| {
+        let (p, start) = (p.clone(), start.clone());
+        // A fresh thread each: nothing kept from another solve (the warm start's factor).
+        std::thread::spawn(move || {
+            let mut opts = SolveOptions { steps: Some(32), start: Some(start), ..Default::default() };
+            opts.newton.first_damping = first_damping;
+            solve(&p, &opts, &mut |_| true).unwrap()
+        })
+        .join()
+        .unwrap()
+    };
+    let (from_min, jumped) = (run(0.0), run(1e-4));
+    let (a, b) = (&from_min.report.levels[0], &jumped.report.levels[0]);
+    eprintln!("from MU_MIN {a:?}\njumped {b:?}");
+    assert!(from_min.report.converged && jumped.report.converged);
+    assert!(b.factorizations < a.factorizations, "{} vs {}", b.factorizations, a.factorizations);
+    assert!(rel(jumped.energy, from_min.energy) < 1e-9, "{} vs {}", jumped.energy, from_min.energy);
+}

@@ -492,6 +492,8 @@ fn run_levels(
             // with the frame count), so it takes the time grid too: skip its analysis.
             newton_settings.time_grid_flops_ratio = 0.0;
         }
+        // Where this level's start needed damping, the next one's likely does too.
+        newton_settings.first_damping = stats.first_damping / 10.0;
         if stats.ordering.is_some_and(|o| ordering::ladder_keeps_time_major(o, s)) {
             newton_settings.time_major_only = true;
         }

@@ -3,8 +3,9 @@
 //! Each iteration assembles the block-tridiagonal sparse Hessian (lower triangle, pattern
 //! fixed per level) and factors H + μI by sparse Cholesky (faer, space-time or AMD ordering, symbolic
 //! analysis done once per level). μ starts at 0 and grows ×10 while the factorisation finds
-//! H + μI not positive definite (the path energy is not convex far from the optimum);
-//! it shrinks ×10 after each accepted step. While μ = 0 the Hessian is first tried
+//! H + μI not positive definite (the path energy is not convex far from the optimum),
+//! the first time from 0 to [`NewtonSettings::first_damping`] (a ladder level's
+//! predecessor's μ) or [`MU_MIN`]; it shrinks ×10 after each accepted step. While μ = 0 the Hessian is first tried
 //! without factoring it: conjugate gradients on the exact H, preconditioned by the last
 //! factorisation (of an earlier iterate's H), which near the optimum changes little; a
 //! few iterations cost far less than a factorisation, and when they do not converge (or
@@ -439,6 +440,16 @@ enum Inner<'p> {
 /// Smallest non-zero damping, relative to the mean Hessian diagonal.
 const MU_MIN: f64 = 1e-6;
 
+/// The damping after H + μI was found not positive definite (or its step did not
+/// descend): ×10, or from μ = 0 to `jump` (at least [`MU_MIN`]).
+fn raise(mu: f64, jump: f64) -> f64 {
+    if mu == 0.0 {
+        jump.max(MU_MIN)
+    } else {
+        mu * 10.0
+    }
+}
+
 /// Work counted over one level.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct NewtonStats {
@@ -452,6 +463,8 @@ pub struct NewtonStats {
     pub time_grid: bool,
     /// The space-time analysis's ordering ([`ordering::Analysis::chosen`]), if analysed.
     pub ordering: Option<&'static str>,
+    /// The damping μ (relative to the mean Hessian diagonal) of the first accepted step.
+    pub first_damping: f64,
 }
 
 /// Newton settings.
@@ -476,6 +489,15 @@ pub struct NewtonSettings {
     /// The ladder sets it for warm-started solves, whose result depends on the solve
     /// before them anyway; a cold solve is then independent of what ran before it.
     pub kept_factor: bool,
+    /// The damping μ (relative to the mean Hessian diagonal) the first iteration goes to
+    /// from μ = 0 when H itself is not positive definite, instead of [`MU_MIN`] (then ×10
+    /// as always). The ladder passes a tenth of the μ its previous level's first step was
+    /// accepted at ([`NewtonStats::first_damping`]): twisting morphs' levels all start on
+    /// an indefinite Hessian that needs μ ≈ 1e-4, and climbing there from 1e-6 cost two
+    /// failed factorisations per level (swirl64: 42 → 36 factorisations, 432 → 389 ms;
+    /// the same iterations on every reference, scale and 3D case; the full μ instead of a
+    /// tenth took more iterations on swirl16, swirl64 and the vase).
+    pub first_damping: f64,
     /// Threads for the factorisations and solves (faer over rayon): 1 is single-threaded
     /// (the default, and the only choice without the crate's `threads` feature), 0 all cores.
     pub threads: usize,
@@ -492,6 +514,7 @@ impl Default for NewtonSettings {
             single_precision_flops: SINGLE_PRECISION_FLOPS,
             kept_factor: false,
             time_major_only: false,
+            first_damping: 0.0,
         }
     }
 }
@@ -563,6 +586,8 @@ pub fn minimize(
     let mut p = vec![0.0; n];
     let mut x_new = vec![0.0; n];
     let mut mu_reg = 0.0f64;
+    // Where μ goes from 0 until a step is accepted (then from MU_MIN).
+    let mut jump = Some(s.first_damping);
     let mut ncg = NewtonCg::new(n);
     let mut last = (f64::INFINITY, f64::INFINITY);
     for it in 0..s.max_iterations {
@@ -614,7 +639,7 @@ pub fn minimize(
                     }
                     Err(k) => {
                         stats.cg_iterations += k;
-                        mu_reg = (mu_reg * 10.0).max(MU_MIN);
+                        mu_reg = raise(mu_reg, jump.unwrap_or(0.0));
                         continue;
                     }
                 }
@@ -635,7 +660,7 @@ pub fn minimize(
                 let shift = mu_reg * scale;
                 if single {
                     if !factor.factor_single(&values, shift) {
-                        mu_reg = (mu_reg * 10.0).max(MU_MIN);
+                        mu_reg = raise(mu_reg, jump.unwrap_or(0.0));
                         continue;
                     }
                     factor.undamped = mu_reg == 0.0;
@@ -665,7 +690,7 @@ pub fn minimize(
                     }
                     exact = true;
                     if !factor.solve(&shifted, &mut p) {
-                        mu_reg = (mu_reg * 10.0).max(MU_MIN);
+                        mu_reg = raise(mu_reg, jump.unwrap_or(0.0));
                         continue;
                     }
                     factor.undamped = mu_reg == 0.0;
@@ -674,7 +699,7 @@ pub fn minimize(
             let slope = dot(&g, &p);
             if !slope.is_finite() || slope >= 0.0 {
                 if !by_cg {
-                    mu_reg = (mu_reg * 10.0).max(MU_MIN);
+                    mu_reg = raise(mu_reg, jump.unwrap_or(0.0));
                 }
                 continue;
             }
@@ -704,6 +729,9 @@ pub fn minimize(
                             stop: StopReason::Converged,
                         });
                     }
+                    if jump.take().is_some() {
+                        stats.first_damping = mu_reg;
+                    }
                     // A full step trusts the model more, a shortened one less.
                     mu_reg = if alpha == 1.0 { mu_reg / 10.0 } else { mu_reg * 10.0 };
                     if mu_reg < MU_MIN {
@@ -724,7 +752,7 @@ pub fn minimize(
                     }
                     // A conjugate-gradient step that fails is retried exactly first.
                     if !by_cg {
-                        mu_reg = (mu_reg * 10.0).max(MU_MIN);
+                        mu_reg = raise(mu_reg, jump.unwrap_or(0.0));
                     }
                 }
             }
