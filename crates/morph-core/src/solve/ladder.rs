@@ -8,7 +8,8 @@ use super::objective::Objective;
 use super::ordering;
 use super::scale::{MorphScale, Units};
 use super::{
-    budget, gradient, lbfgs, newton, prolong, retime, Init, IterInfo, LevelReport, Method, SolveReport, StopReason,
+    budget, continuation, gradient, lbfgs, newton, prolong, retime, Init, IterInfo, LevelReport, Method, SolveReport,
+    StopReason,
 };
 use crate::baseline::arap::arap_path;
 use crate::clock::now_ms;
@@ -176,7 +177,52 @@ fn rest_equal_segments(path: &mut Path, keys: &[Vec<f64>], steps: usize) {
 /// diagonal and E, which is exact in floating point, so a bar drawn at 1e-100 or with
 /// E = 1e100 takes the same iterations as at size 1; everything reported is in the
 /// problem's units.
+///
+/// A warm start that continues a drag (it is the last warm solve's optimum) starts from
+/// the extrapolation of the drag's last two optima instead, where that has the lower
+/// energy ([`continuation`]).
 pub fn solve(
+    problem: &Problem,
+    opts: &SolveOptions,
+    progress: &mut dyn FnMut(&Progress) -> bool,
+) -> Result<Solution, MorphError> {
+    let Some(start) = &opts.start else { return solve_problem(problem, opts, progress) };
+    let predicted = continuation::predict(&problem.keys, start).filter(|p| lower_start(problem, opts, p, start));
+    let result = match predicted {
+        Some(p) => solve_problem(problem, &SolveOptions { start: Some(p), ..opts.clone() }, progress),
+        None => solve_problem(problem, opts, progress),
+    };
+    if let Ok(sol) = result.as_ref() {
+        if sol.report.converged {
+            continuation::remember(&problem.keys, start, &sol.path);
+        }
+    }
+    result
+}
+
+/// Whether the warm start `a` has a lower path energy than `b` once either is made a
+/// start of `problem` ([`given_start`]); false if they do not fit the problem.
+fn lower_start(problem: &Problem, opts: &SolveOptions, a: &Path, b: &Path) -> bool {
+    let steps = opts.steps.unwrap_or(problem.steps);
+    let fits = |p: &Path| p.n_nodes == problem.mesh.n_nodes && p.n_frames == frame_count(problem.keys.len(), steps);
+    if !fits(a) || !fits(b) || problem.keys.len() < 2 || steps == 0 {
+        return false;
+    }
+    let mesh = &problem.mesh;
+    let f = Functional::new(&problem.material, mesh.kind, opts.energy.unwrap_or(problem.energy));
+    let energy = |p: &Path| {
+        let s = given_start(problem, f, p, steps);
+        path_energy(mesh, f, &s.coords, s.n_frames)
+    };
+    match (energy(a), energy(b)) {
+        (Some(ea), Some(eb)) => ea <= eb,
+        (Some(_), None) => true,
+        _ => false,
+    }
+}
+
+/// [`solve`] without the drag's continuation.
+fn solve_problem(
     problem: &Problem,
     opts: &SolveOptions,
     progress: &mut dyn FnMut(&Progress) -> bool,

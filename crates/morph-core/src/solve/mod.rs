@@ -130,6 +130,7 @@ pub struct SolveReport {
 
 pub mod budget;
 pub mod cg;
+pub mod continuation;
 pub mod gradient;
 pub mod ladder;
 pub mod lbfgs;
