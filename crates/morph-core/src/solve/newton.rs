@@ -438,7 +438,7 @@ enum Inner<'p> {
 }
 
 /// Smallest non-zero damping, relative to the mean Hessian diagonal.
-const MU_MIN: f64 = 1e-6;
+pub const MU_MIN: f64 = 1e-6;
 
 /// The damping after H + μI was found not positive definite (or its step did not
 /// descend): ×10, or from μ = 0 to `jump` (at least [`MU_MIN`]).
