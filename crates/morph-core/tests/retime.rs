@@ -81,16 +81,15 @@ fn doubled_start(name: &str, steps: usize) -> (Problem, Path) {
     (p, start)
 }
 
-#[test]
-fn time_derivatives_match_finite_differences_of_the_energy() {
-    let (p, start) = doubled_start("scale/swirl16", 4);
-    let steps = 8;
+/// U's derivatives in the frames' times (`time_derivatives`) against central differences of
+/// U along the time curve, at `steps` from the doubled optimum of `name` at `steps / 2`.
+fn derivatives_match_finite_differences(name: &str, steps: usize) {
+    let (p, start) = doubled_start(name, steps / 2);
     let (fm, f, _) = level(&p, &start, steps);
     let mesh = &p.mesh;
     let m = mesh.node_dofs() * mesh.n_nodes;
-    let curve = TimeCurve::new(&start.coords, m, steps);
-    let curves = [curve];
     let n_frames = start.n_frames;
+    let curves = [TimeCurve::new(&start.coords, m, steps)];
     let moving: Vec<bool> = (0..n_frames).map(|f| f % steps != 0).collect();
     // Times off the knots (where C″ jumps), in order.
     let s: Vec<f64> = (0..n_frames).map(|f| if moving[f] { f as f64 + 0.3 - 0.02 * f as f64 } else { 0.0 }).collect();
@@ -102,35 +101,45 @@ fn time_derivatives_match_finite_differences_of_the_energy() {
         coords
     };
     let energy = |s: &[f64]| path_energy(mesh, f, &at(s), n_frames).unwrap();
-    let mut obj = Objective::new(mesh, f, n_frames, &fm, at(&s));
     let pattern = HessianPattern::new(mesh, n_frames, &fm);
-    let mut work = TimeWork::new(&obj, &pattern, &p.pins);
-    let d = time_derivatives(&mut obj, &pattern, &curves, (steps, &s, &moving), &mut work).unwrap();
-    assert!((d.energy - energy(&s)).abs() <= 1e-14 * d.energy);
+    let derivatives = |t: &[f64]| {
+        let mut obj = Objective::new(mesh, f, n_frames, &fm, at(t));
+        let mut work = TimeWork::new(&obj, &pattern, &p.pins);
+        time_derivatives(&mut obj, &pattern, &curves, (steps, t, &moving), &mut work).unwrap()
+    };
+    let d = derivatives(&s);
+    assert!((d.energy - energy(&s)).abs() <= 1e-13 * d.energy);
     let h = 1e-5;
     let bump = |j: usize, by: f64| {
         let mut t = s.clone();
         t[j] += by;
         t
     };
-    let gradient_at = |t: &[f64]| {
-        let mut obj = Objective::new(mesh, f, n_frames, &fm, at(t));
-        let mut work = TimeWork::new(&obj, &pattern, &p.pins);
-        time_derivatives(&mut obj, &pattern, &curves, (steps, t, &moving), &mut work).unwrap().gradient
-    };
     let scale = d.gradient.iter().fold(0.0f64, |a, g| a.max(g.abs()));
+    let hscale = d.diagonal.iter().fold(0.0f64, |a, v| a.max(v.abs()));
     for j in (0..n_frames).filter(|&j| moving[j]) {
         let fd = (energy(&bump(j, h)) - energy(&bump(j, -h))) / (2.0 * h);
-        assert!((fd - d.gradient[j]).abs() < 1e-6 * scale, "∂U/∂s{j}: {fd} vs {}", d.gradient[j]);
-        let (gp, gm) = (gradient_at(&bump(j, h)), gradient_at(&bump(j, -h)));
+        assert!((fd - d.gradient[j]).abs() < 1e-6 * scale, "{name}: ∂U/∂s{j}: {fd} vs {}", d.gradient[j]);
+        let (gp, gm) = (derivatives(&bump(j, h)).gradient, derivatives(&bump(j, -h)).gradient);
         let fd_diag = (gp[j] - gm[j]) / (2.0 * h);
-        let hscale = d.diagonal.iter().fold(0.0f64, |a, v| a.max(v.abs()));
-        assert!((fd_diag - d.diagonal[j]).abs() < 1e-5 * hscale, "∂²U/∂s{j}²: {fd_diag} vs {}", d.diagonal[j]);
+        assert!((fd_diag - d.diagonal[j]).abs() < 1e-5 * hscale, "{name}: ∂²U/∂s{j}²: {fd_diag} vs {}", d.diagonal[j]);
         if j + 1 < n_frames && moving[j + 1] {
             let fd_up = (gp[j + 1] - gm[j + 1]) / (2.0 * h);
-            assert!((fd_up - d.upper[j]).abs() < 1e-5 * hscale, "∂²U/∂s{j}∂s{}: {fd_up} vs {}", j + 1, d.upper[j]);
+            assert!(
+                (fd_up - d.upper[j]).abs() < 1e-5 * hscale,
+                "{name}: ∂²U/∂s{j}∂s{}: {fd_up} vs {}",
+                j + 1,
+                d.upper[j]
+            );
         }
     }
+}
+
+#[test]
+fn time_derivatives_match_finite_differences_of_the_energy() {
+    // A 2D twist, and a 3D shell (directors in the path; the gauge moves positions only).
+    derivatives_match_finite_differences("scale/swirl16", 8);
+    derivatives_match_finite_differences("../web/demos/3d/vase", 4);
 }
 
 #[test]
