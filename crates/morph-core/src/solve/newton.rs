@@ -5,10 +5,10 @@
 //! analysis done once per level). μ starts at 0 and grows ×10 while the factorisation finds
 //! H + μI not positive definite (the path energy is not convex far from the optimum),
 //! the first time from 0 to [`NewtonSettings::first_damping`] (a ladder level's
-//! predecessor's μ) or [`MU_MIN`]; it shrinks ×10 after each accepted step. While μ = 0 the Hessian is first tried
-//! without factoring it: conjugate gradients on the exact H, preconditioned by the last
-//! factorisation (of an earlier iterate's H), which near the optimum changes little; a
-//! few iterations cost far less than a factorisation, and when they do not converge (or
+//! predecessor's μ) or [`MU_MIN`]; it shrinks ×10 after each accepted step. While μ = 0
+//! the Hessian is first tried without factoring it: conjugate gradients on the exact H,
+//! preconditioned by the last factorisation (of an earlier iterate's H), which near the
+//! optimum changes little; a few iterations cost far less than a factorisation, and when they do not converge (or
 //! meet non-positive curvature) the step is factored as before. The stop tests below read
 //! a CG step only when it was solved to 1 % of the test's own threshold (see
 //! `newton_cg`). Levels whose factorisation has at least [`SINGLE_PRECISION_FLOPS`]
