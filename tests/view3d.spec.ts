@@ -393,7 +393,9 @@ test('errors: a bad problem file and a bad surface file are named; cancel stops 
   await expect(page.locator('#status')).toContainText('The solve failed');
   const err = await page.evaluate(() => window.__view3d.error);
   expect(err?.code).toBe('bad-material');
-  // Cancel.
+  // Cancel: the vase at 32 steps (at 8 it is solved in under a second, and the click on
+  // Cancel could land after the solve had finished).
+  await page.locator('#steps').selectOption('32');
   await page.locator('[data-demo=vase]').click();
   await expect(page.locator('#cancel')).toBeEnabled();
   await page.locator('#cancel').click();
