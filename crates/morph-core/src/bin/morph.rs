@@ -130,8 +130,12 @@ fn run(args: &Args) -> Result<(), String> {
     .map_err(|e| e.to_string())?;
     if !quiet {
         for l in &solution.report.levels {
+            let retimed = match l.retime_iterations {
+                0 => String::new(),
+                k => format!(" (start re-timed: {k} iterations)"),
+            };
             eprintln!(
-                "  steps {:>4}: {:>4} iterations, U = {:.12e}, |grad| = {:.2e}, {:.1} ms, {:?}",
+                "  steps {:>4}: {:>4} iterations, U = {:.12e}, |grad| = {:.2e}, {:.1} ms, {:?}{retimed}",
                 l.steps, l.iterations, l.energy, l.gradient_norm, l.time_ms, l.stop
             );
         }
