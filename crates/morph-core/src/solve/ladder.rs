@@ -112,8 +112,9 @@ fn fixed_frames(keys: &[Vec<f64>], steps: usize) -> Vec<bool> {
 /// (non-finite coordinates are replaced by the linear blend's). Where a key moved since
 /// the start was solved (an editor drag), each segment's frames take the linear blend of
 /// its two keys' corrections, so the start stays smooth in time rather than jumping at
-/// the key; if that folds an element, the keys alone are reset.
-fn given_start(problem: &Problem, f: Functional, start: &Path, steps: usize) -> Path {
+/// the key; if that folds an element, the keys alone are reset. With the start's U where
+/// the spread start was checked (`None` for the keys-only reset, which is not).
+fn given_start(problem: &Problem, f: Functional, start: &Path, steps: usize) -> (Path, Option<f64>) {
     let nd = problem.mesh.node_dofs();
     let linear = linear_path(&problem.keys, steps, nd);
     let mut path = start.clone();
@@ -148,11 +149,11 @@ fn given_start(problem: &Problem, f: Functional, start: &Path, steps: usize) -> 
         }
     }
     reset(&mut spread);
-    if step_energies(&problem.mesh, f, &spread.coords, spread.n_frames).is_some() {
-        return spread;
+    if let Some(e) = path_energy(&problem.mesh, f, &spread.coords, spread.n_frames) {
+        return (spread, Some(e));
     }
     reset(&mut path);
-    path
+    (path, None)
 }
 
 /// Put the frames of equal-key segments exactly at their key (see [`fixed_frames`]).
@@ -210,9 +211,9 @@ fn lower_start(problem: &Problem, opts: &SolveOptions, a: &Path, b: &Path) -> bo
     }
     let mesh = &problem.mesh;
     let f = Functional::new(&problem.material, mesh.kind, opts.energy.unwrap_or(problem.energy));
-    let energy = |p: &Path| {
-        let s = given_start(problem, f, p, steps);
-        path_energy(mesh, f, &s.coords, s.n_frames)
+    let energy = |p: &Path| match given_start(problem, f, p, steps) {
+        (_, Some(e)) => Some(e),
+        (s, None) => path_energy(mesh, f, &s.coords, s.n_frames),
     };
     match (energy(a), energy(b)) {
         (Some(ea), Some(eb)) => ea <= eb,
@@ -330,7 +331,7 @@ fn solve_in_units(
         }
     }
     let (levels, path) = match (&opts.start, init) {
-        (Some(start), _) => (vec![steps], given_start(problem, f, start, steps)),
+        (Some(start), _) => (vec![steps], given_start(problem, f, start, steps).0),
         (None, Init::Arap) => (vec![steps], arap_path(mesh, &problem.keys, steps, &problem.pins)),
         (None, _) => (ladder(steps), linear_path(&problem.keys, ladder(steps)[0], mesh.node_dofs())),
     };
@@ -522,7 +523,7 @@ fn run_levels(
             (Method::Newton, Some(pattern)) => {
                 // A doubled level's start, re-timed where it is uneven in time.
                 if li > 0 {
-                    retimed = retime::retime(&mut obj, pattern, s, &problem.pins).iterations;
+                    retimed = retime::retime(&mut obj, pattern, s, &problem.pins).map_or(0, |r| r.iterations);
                 }
                 newton::minimize(&mut obj, pattern, &newton_settings, &mut stats, &mut cb)
             }
