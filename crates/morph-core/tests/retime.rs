@@ -12,23 +12,11 @@ use morph_core::solve::retime::{retime, time_derivatives, TimeCurve, TimeWork, U
 use morph_core::solve::{solve, SolveOptions};
 use morph_core::Problem;
 
-/// A small deterministic generator (xorshift), for reproducible random data.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
-
 #[test]
 fn the_time_curve_passes_through_its_frames_with_consistent_derivatives() {
     let (m, steps) = (5, 6);
-    let mut rng = Rng(0x9e3779b97f4a7c15);
-    let knots: Vec<f64> = (0..(steps + 1) * m).map(|_| rng.next() - 0.5).collect();
+    // Scattered values: sin of an irrational multiple of the index.
+    let knots: Vec<f64> = (0..(steps + 1) * m).map(|i| 0.5 * (2.399_963 * i as f64).sin()).collect();
     let c = TimeCurve::new(&knots, m, steps);
     let mut out = vec![0.0; m];
     for i in 0..=steps {
@@ -40,8 +28,9 @@ fn the_time_curve_passes_through_its_frames_with_consistent_derivatives() {
     // C′ and C″ against central differences, inside steps (C″ jumps at the knots).
     let h = 1e-6;
     let (mut lo, mut hi, mut d) = (vec![0.0; m], vec![0.0; m], vec![0.0; m]);
-    for _ in 0..20 {
-        let s = (rng.next() * steps as f64).clamp(0.01, steps as f64 - 0.01);
+    for j in 0..20 {
+        // Times spread over the curve, none on a knot.
+        let s = 0.05 + (steps as f64 - 0.1) * (0.618_034 * j as f64).fract();
         let s = if (s - s.round()).abs() < 2e-6 { s + 1e-3 } else { s };
         for order in [1, 2] {
             c.eval(s - h, order - 1, &mut lo);
@@ -152,13 +141,13 @@ fn a_twists_start_is_re_timed_and_a_smooth_one_is_left_alone() {
     assert!(TimeCurve::new(&start.coords, m, steps).unevenness() >= UNEVEN);
     let mut obj = Objective::new(&p.mesh, f, start.n_frames, &fm, start.coords.clone());
     let pattern = HessianPattern::new(&p.mesh, start.n_frames, &fm);
-    let stats = retime(&mut obj, &pattern, steps, &p.pins);
+    let stats = retime(&mut obj, &pattern, steps, &p.pins).expect("the twist's start is re-timed");
     eprintln!("swirl64 at 64 steps: {stats:?}");
     assert!(stats.iterations > 0);
     assert!(stats.energy_after < 0.9 * stats.energy_before, "{stats:?}");
     let e = path_energy(&p.mesh, f, &obj.coords, start.n_frames).unwrap();
     assert!((e - stats.energy_after).abs() <= 1e-14 * e);
-    // Keys stay bit for bit; every frame still moves forward along the path.
+    // Keys stay bit for bit.
     let n_frames = start.n_frames;
     assert_eq!(obj.coords[..m], start.coords[..m]);
     assert_eq!(obj.coords[(n_frames - 1) * m..], start.coords[(n_frames - 1) * m..]);
@@ -168,8 +157,7 @@ fn a_twists_start_is_re_timed_and_a_smooth_one_is_left_alone() {
     let (fm, f, _) = level(&p, &start, 32);
     let mut obj = Objective::new(&p.mesh, f, start.n_frames, &fm, start.coords.clone());
     let pattern = HessianPattern::new(&p.mesh, start.n_frames, &fm);
-    let stats = retime(&mut obj, &pattern, 32, &p.pins);
-    assert_eq!(stats.iterations, 0);
+    assert_eq!(retime(&mut obj, &pattern, 32, &p.pins), None);
     assert_eq!(obj.coords, start.coords);
 }
 
@@ -185,7 +173,7 @@ fn pins_stay_exactly_where_they_are() {
     let (fm, f, _) = level(&p, &start, steps);
     let mut obj = Objective::new(&p.mesh, f, start.n_frames, &fm, start.coords.clone());
     let pattern = HessianPattern::new(&p.mesh, start.n_frames, &fm);
-    let stats = retime(&mut obj, &pattern, steps, &p.pins);
+    let stats = retime(&mut obj, &pattern, steps, &p.pins).expect("the twist's start is re-timed");
     assert!(stats.iterations > 0, "{stats:?}");
     let m = p.mesh.node_dofs() * p.mesh.n_nodes;
     let nd = p.mesh.node_dofs();

@@ -54,8 +54,7 @@ const MIN_GAP: f64 = 1e-2;
 /// What a re-timing did.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct RetimeStats {
-    /// Newton iterations on the times (each one Hessian assembly; 0 when no segment was
-    /// uneven enough to re-time).
+    /// Newton iterations on the times (each one Hessian assembly).
     pub iterations: usize,
     /// U before and after.
     pub energy_before: f64,
@@ -106,21 +105,26 @@ impl<'a> TimeCurve<'a> {
         }
     }
 
-    /// The largest ratio of two consecutive step lengths (Euclidean, over all
-    /// coordinates), either way round; 1 for a segment that does not move.
+    /// [`unevenness`] of the curve's frames.
     pub fn unevenness(&self) -> f64 {
-        let m = self.m;
-        let len = |i: usize| {
-            let (a, b) = (&self.knots[i * m..(i + 1) * m], &self.knots[(i + 1) * m..(i + 2) * m]);
-            a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum::<f64>().sqrt()
-        };
-        (1..self.steps)
-            .map(|i| {
-                let (a, b) = (len(i - 1), len(i));
-                (a / b).max(b / a)
-            })
-            .fold(1.0, f64::max)
+        unevenness(self.knots, self.m, self.steps)
     }
+}
+
+/// The largest ratio of two consecutive step lengths (Euclidean, over all coordinates),
+/// either way round, of `steps + 1` frames of `m` coordinates; 1 for frames that do not
+/// move.
+pub fn unevenness(frames: &[f64], m: usize, steps: usize) -> f64 {
+    let len = |i: usize| {
+        let (a, b) = (&frames[i * m..(i + 1) * m], &frames[(i + 1) * m..(i + 2) * m]);
+        a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum::<f64>().sqrt()
+    };
+    (1..steps)
+        .map(|i| {
+            let (a, b) = (len(i - 1), len(i));
+            (a / b).max(b / a)
+        })
+        .fold(1.0, f64::max)
 }
 
 /// U's derivatives in the frames' times at the path `obj.coords` = C(s).
@@ -222,24 +226,25 @@ fn free_part(fm: &FreeMap, f: usize, v: &[f64], out: &mut [f64]) {
 
 /// Re-time the uneven segments ([`UNEVEN`]) of `obj`'s path (`steps` per key segment, its
 /// current coordinates) to lower U, in place; `pins` are the problem's pinned nodes, which
-/// stay exactly where they are. Keys stay; frames keep their order in time.
-pub fn retime(obj: &mut Objective, pattern: &HessianPattern, steps: usize, pins: &[usize]) -> RetimeStats {
+/// stay exactly where they are. Keys stay; frames keep their order in time. `None` if
+/// nothing was re-timed (no segment uneven, or U undefined at the start).
+pub fn retime(obj: &mut Objective, pattern: &HessianPattern, steps: usize, pins: &[usize]) -> Option<RetimeStats> {
     let mesh = obj.mesh;
     let (m, n_frames) = (mesh.node_dofs() * mesh.n_nodes, obj.n_frames);
-    let e0 = path_energy(mesh, obj.functional, &obj.coords, n_frames).unwrap_or(f64::INFINITY);
-    let mut stats = RetimeStats { iterations: 0, energy_before: e0, energy_after: e0 };
-    if steps < 2 || !e0.is_finite() {
-        return stats;
+    if steps < 2 {
+        return None;
     }
-    let start = obj.coords.clone();
     let segments = (n_frames - 1) / steps;
-    let curves: Vec<TimeCurve> =
-        (0..segments).map(|k| TimeCurve::new(&start[k * steps * m..((k + 1) * steps + 1) * m], m, steps)).collect();
-    let uneven: Vec<bool> = curves.iter().map(|c| c.unevenness() >= UNEVEN).collect();
+    let segment = |k: usize| k * steps * m..((k + 1) * steps + 1) * m;
+    let uneven: Vec<bool> = (0..segments).map(|k| unevenness(&obj.coords[segment(k)], m, steps) >= UNEVEN).collect();
     let moving: Vec<bool> = (0..n_frames).map(|f| obj.fm.slot[f].is_some() && uneven[f / steps]).collect();
     if !moving.contains(&true) {
-        return stats;
+        return None;
     }
+    let e0 = path_energy(mesh, obj.functional, &obj.coords, n_frames).filter(|e| e.is_finite())?;
+    let mut stats = RetimeStats { iterations: 0, energy_before: e0, energy_after: e0 };
+    let start = obj.coords.clone();
+    let curves: Vec<TimeCurve> = (0..segments).map(|k| TimeCurve::new(&start[segment(k)], m, steps)).collect();
     let nd = mesh.node_dofs();
     let pinned: Vec<usize> = pins.iter().flat_map(|&a| nd * a..nd * (a + 1)).collect();
     // Times within each segment (the keys at 0).
@@ -284,7 +289,7 @@ pub fn retime(obj: &mut Objective, pattern: &HessianPattern, steps: usize, pins:
         }
     }
     stats.energy_after = e;
-    stats
+    Some(stats)
 }
 
 /// Every segment's times increase by at least [`MIN_GAP`] from its first key to its last.
