@@ -84,6 +84,17 @@ fn newton_reuses_factorisations() {
     assert!(sol.report.converged);
 }
 
+/// A conjugate-gradient step near the optimum that runs out of iterations while it is
+/// still converging goes on instead of factoring again (`newton::grace`): bar-arch's
+/// 64-step level factors once (twice when CG stopped at its limit a few iterations short
+/// of its tolerance), to the reference energies (`check` runs the same solve).
+#[test]
+fn a_converging_cg_step_is_not_refactored() {
+    let sol = solve(&load("bar-arch"), &SolveOptions::default(), &mut |_| true).unwrap();
+    let last = sol.report.levels.last().unwrap();
+    assert_eq!((last.steps, last.factorizations), (64, 1), "{last:?}");
+}
+
 /// Every reference case solved twice, with `setting(0.0)` (an inner solver forced on every
 /// level) and `setting(∞)` (never used): both meet the reference energies at every level
 /// (`check_with`), and their work counts differ (the forced solver did run).

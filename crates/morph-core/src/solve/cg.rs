@@ -15,17 +15,36 @@ pub enum CgFailure {
     MaxIterations,
 }
 
-/// Work vectors for [`pcg`].
+/// Work vectors for [`pcg`], and where its last solve stopped (for [`resume`]).
 pub struct CgWork {
     r: Vec<f64>,
     z: Vec<f64>,
     p: Vec<f64>,
     q: Vec<f64>,
+    /// ‖b‖, bᵀM⁻¹b, the current rᵀM⁻¹r, and the iterations done.
+    bn: f64,
+    rz0: f64,
+    rz: f64,
+    iterations: usize,
 }
 
 impl CgWork {
     pub fn new(n: usize) -> CgWork {
-        CgWork { r: vec![0.0; n], z: vec![0.0; n], p: vec![0.0; n], q: vec![0.0; n] }
+        CgWork {
+            r: vec![0.0; n],
+            z: vec![0.0; n],
+            p: vec![0.0; n],
+            q: vec![0.0; n],
+            bn: 0.0,
+            rz0: 0.0,
+            rz: 0.0,
+            iterations: 0,
+        }
+    }
+
+    /// (bᵀM⁻¹b, rᵀM⁻¹r, iterations) of the last solve, where it stopped.
+    pub fn progress(&self) -> (f64, f64, usize) {
+        (self.rz0, self.rz, self.iterations)
     }
 }
 
@@ -44,7 +63,8 @@ pub struct CgOutcome {
 /// Solve (H + shift·I) x = b by conjugate gradients preconditioned with `precond`
 /// (z = M⁻¹r, M symmetric positive definite, ≈ H + shift·I) from x = 0, until `done(rz0, rz, ‖r‖/‖b‖)` holds (rz = rᵀM⁻¹r, rz0
 /// its first value): checked on the recurrence's residual, then confirmed on the true
-/// residual b − (H + shift·I)x (the recurrence drifts in round-off).
+/// residual b − (H + shift·I)x (the recurrence drifts in round-off). A solve that ran
+/// out of iterations can go on with [`resume`].
 #[allow(clippy::too_many_arguments)]
 pub fn pcg(
     col_ptr: &[u32],
@@ -58,26 +78,49 @@ pub fn pcg(
     max_iterations: usize,
     w: &mut CgWork,
 ) -> Result<CgOutcome, (CgFailure, usize)> {
-    let bn = dot(b, b).sqrt();
+    w.bn = dot(b, b).sqrt();
+    w.iterations = 0;
     x.iter_mut().for_each(|v| *v = 0.0);
-    if bn == 0.0 {
+    if w.bn == 0.0 {
         return Ok(CgOutcome { iterations: 0, rz0: 0.0, rz: 0.0, relative_residual: 0.0 });
     }
     w.r.copy_from_slice(b);
     precond(&w.r, &mut w.z);
-    let mut rz = dot(&w.r, &w.z);
-    if rz.is_nan() || rz <= 0.0 {
+    w.rz = dot(&w.r, &w.z);
+    if w.rz.is_nan() || w.rz <= 0.0 {
         return Err((CgFailure::Preconditioner, 0));
     }
-    let rz0 = rz;
+    w.rz0 = w.rz;
     w.p.copy_from_slice(&w.z);
-    for it in 1..=max_iterations {
+    resume(col_ptr, row_idx, values, shift, precond, b, x, done, max_iterations, w)
+}
+
+/// Continue the [`pcg`] solve that `w` and `x` hold, of the same system with the same
+/// preconditioner and test, for at most `more` iterations.
+#[allow(clippy::too_many_arguments)]
+pub fn resume(
+    col_ptr: &[u32],
+    row_idx: &[u32],
+    values: &[f64],
+    shift: f64,
+    precond: &mut dyn FnMut(&[f64], &mut [f64]),
+    b: &[f64],
+    x: &mut [f64],
+    done: &dyn Fn(f64, f64, f64) -> bool,
+    more: usize,
+    w: &mut CgWork,
+) -> Result<CgOutcome, (CgFailure, usize)> {
+    let (bn, rz0) = (w.bn, w.rz0);
+    let last = w.iterations + more;
+    while w.iterations < last {
+        w.iterations += 1;
+        let it = w.iterations;
         sym_matvec(col_ptr, row_idx, values, shift, &w.p, &mut w.q);
         let pq = dot(&w.p, &w.q);
         if pq.is_nan() || pq <= 0.0 {
             return Err((CgFailure::NegativeCurvature, it));
         }
-        let alpha = rz / pq;
+        let alpha = w.rz / pq;
         for ((xi, ri), (pi, qi)) in x.iter_mut().zip(w.r.iter_mut()).zip(w.p.iter().zip(&w.q)) {
             *xi += alpha * pi;
             *ri -= alpha * qi;
@@ -91,14 +134,15 @@ pub fn pcg(
             sym_matvec(col_ptr, row_idx, values, shift, x, &mut w.q);
             let true_r = b.iter().zip(&w.q).map(|(bi, qi)| (bi - qi) * (bi - qi)).sum::<f64>().sqrt() / bn;
             if done(rz0, rz_new, true_r) {
+                w.rz = rz_new;
                 return Ok(CgOutcome { iterations: it, rz0, rz: rz_new, relative_residual: true_r });
             }
         }
-        let beta = rz_new / rz;
-        rz = rz_new;
+        let beta = rz_new / w.rz;
+        w.rz = rz_new;
         for (pi, zi) in w.p.iter_mut().zip(&w.z) {
             *pi = zi + beta * *pi;
         }
     }
-    Err((CgFailure::MaxIterations, max_iterations))
+    Err((CgFailure::MaxIterations, w.iterations))
 }

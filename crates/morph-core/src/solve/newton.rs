@@ -9,7 +9,9 @@
 //! the Hessian is first tried without factoring it: conjugate gradients on the exact H,
 //! preconditioned by the last factorisation (of an earlier iterate's H), which near the
 //! optimum changes little; a few iterations cost far less than a factorisation, and when they do not converge (or
-//! meet non-positive curvature) the step is factored as before. The stop tests below read
+//! meet non-positive curvature) the step is factored as before; near the optimum a solve
+//! that ran out of iterations goes on if its rate so far reaches the tolerance within as
+//! many again (`grace`). The stop tests below read
 //! a CG step only when it was solved to 1 % of the test's own threshold (see
 //! `newton_cg`). Levels whose factorisation has at least [`SINGLE_PRECISION_FLOPS`]
 //! multiply-adds factor H + μI in single precision instead (half the memory traffic, twice
@@ -306,7 +308,7 @@ impl NewtonCg {
         NewtonCg { work: cg::CgWork::new(n), rhs: vec![0.0; n] }
     }
 
-    /// [`cg::pcg`] on (H + shift·I)·p = −g; `Err` with the iterations it took.
+    /// [`cg::pcg`] on (H + shift·I)·p = −g; `Err` with why it stopped and the iterations it took.
     #[allow(clippy::too_many_arguments)]
     fn solve(
         &mut self,
@@ -318,18 +320,57 @@ impl NewtonCg {
         precond: &mut dyn FnMut(&[f64], &mut [f64]),
         done: &dyn Fn(f64, f64, f64) -> bool,
         max_iterations: usize,
-    ) -> Result<cg::CgOutcome, usize> {
+    ) -> Result<cg::CgOutcome, (cg::CgFailure, usize)> {
         for (bi, gi) in self.rhs.iter_mut().zip(g) {
             *bi = -gi;
         }
         let (cp, ri) = (&pattern.col_ptr, &pattern.row_idx);
-        cg::pcg(cp, ri, values, shift, precond, &self.rhs, p, done, max_iterations, &mut self.work).map_err(|(_, k)| k)
+        cg::pcg(cp, ri, values, shift, precond, &self.rhs, p, done, max_iterations, &mut self.work)
+    }
+
+    /// [`cg::resume`] the last [`NewtonCg::solve`] for at most `more` iterations.
+    #[allow(clippy::too_many_arguments)]
+    fn resume(
+        &mut self,
+        pattern: &HessianPattern,
+        values: &[f64],
+        shift: f64,
+        p: &mut [f64],
+        precond: &mut dyn FnMut(&[f64], &mut [f64]),
+        done: &dyn Fn(f64, f64, f64) -> bool,
+        more: usize,
+    ) -> Result<cg::CgOutcome, (cg::CgFailure, usize)> {
+        let (cp, ri) = (&pattern.col_ptr, &pattern.row_idx);
+        cg::resume(cp, ri, values, shift, precond, &self.rhs, p, done, more, &mut self.work)
+    }
+}
+
+/// The iterations a conjugate-gradient Newton step that ran out of them (`work`) goes on
+/// for: near the optimum (bᵀM⁻¹b ≤ `tight_below`, where a failed step is factored
+/// again), those its mean rate so far needs to reach its tolerance (`target` of bᵀM⁻¹b),
+/// if no more than it took; else none. Factoring costs more than the iterations allowed
+/// (`CG_MAX_ITERATIONS`), and the vase at 16 and 32 steps and swirl64 at 64 each factored
+/// once more because CG stopped one to four iterations short (rz 1.6e-19 against 7.2e-20).
+fn grace(work: &cg::CgWork, tight_below: f64, target: impl Fn(f64) -> f64) -> Option<usize> {
+    let (rz0, rz, k) = work.progress();
+    let more = iterations_to(rz0, rz, k, target(rz0)).ceil();
+    (rz0 <= tight_below && more <= k as f64).then_some(more as usize)
+}
+
+/// Iterations the mean rate so far (rz falling from `rz0` to `rz` in `k` iterations) needs
+/// to take rz to `target` (∞ if it is not falling).
+pub fn iterations_to(rz0: f64, rz: f64, k: usize, target: f64) -> f64 {
+    let rate = (rz / rz0).ln() / k as f64;
+    if rate < 0.0 && rate.is_finite() {
+        ((target / rz).ln() / rate).max(0.0)
+    } else {
+        f64::INFINITY
     }
 }
 
 /// Solve (H + shift·I)·p = −g by conjugate gradients ([`cg::pcg`]) preconditioned with the
 /// last factorisation M (of an earlier iterate's Hessian, or of this one in single
-/// precision) within `max_iterations`, until the residual r has rᵀM⁻¹r ≤
+/// precision) within `max_iterations` (or more: [`grace`]), until the residual r has rᵀM⁻¹r ≤
 /// `CG_TOL`²·gᵀM⁻¹g, or ≤ min(that, `tight`) once gᵀM⁻¹g is below `tight_below` (near the
 /// optimum, where the caller's stop tests may pass). `Err` if H shows a direction of
 /// non-positive curvature or the residual does not fall that far in time: then the caller
@@ -351,14 +392,19 @@ fn newton_cg(
     (tight_below, tight): (f64, f64),
     max_iterations: usize,
 ) -> Result<(usize, bool), usize> {
-    let done = |rz0: f64, rz: f64, _: f64| {
-        rz <= if rz0 <= tight_below { (CG_TOL * CG_TOL * rz0).min(tight) } else { CG_TOL * CG_TOL * rz0 }
-    };
+    let target = |rz0: f64| if rz0 <= tight_below { (CG_TOL * CG_TOL * rz0).min(tight) } else { CG_TOL * CG_TOL * rz0 };
+    let done = |rz0: f64, rz: f64, _: f64| rz <= target(rz0);
     let mut precond = |r: &[f64], z: &mut [f64]| {
         z.copy_from_slice(r);
         factor.apply(z);
     };
-    let out = ncg.solve(pattern, values, shift, g, p, &mut precond, &done, max_iterations)?;
+    let out = match ncg.solve(pattern, values, shift, g, p, &mut precond, &done, max_iterations) {
+        Err((cg::CgFailure::MaxIterations, _)) => match grace(&ncg.work, tight_below, target) {
+            Some(more) => ncg.resume(pattern, values, shift, p, &mut precond, &done, more).map_err(|(_, k)| k)?,
+            None => return Err(ncg.work.progress().2),
+        },
+        out => out.map_err(|(_, k)| k)?,
+    };
     let decrement = -dot(g, p);
     Ok((out.iterations, out.rz0 <= tight_below && decrement >= 0.5 * out.rz0 && decrement <= 2.0 * out.rz0))
 }
@@ -425,7 +471,8 @@ fn time_grid_step(
         }
     };
     let mut precond = |r: &[f64], z: &mut [f64]| tg.apply(r, z);
-    let out = ncg.solve(pattern, values, shift, g, p, &mut precond, &done, TIME_GRID_MAX_ITERATIONS)?;
+    let out =
+        ncg.solve(pattern, values, shift, g, p, &mut precond, &done, TIME_GRID_MAX_ITERATIONS).map_err(|(_, k)| k)?;
     Ok((out.iterations, out.rz0 <= tight_below))
 }
 
