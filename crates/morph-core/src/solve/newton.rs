@@ -5,7 +5,9 @@
 //! analysis done once per level). μ starts at 0 and grows ×10 while the factorisation finds
 //! H + μI not positive definite (the path energy is not convex far from the optimum),
 //! the first time from 0 to [`NewtonSettings::first_damping`] (a ladder level's
-//! predecessor's μ) or [`MU_MIN`]; it shrinks ×10 after each accepted step. While μ = 0
+//! predecessor's μ) or [`MU_MIN`]; it shrinks ×10 after each accepted step full-length,
+//! to 0 below MU_MIN (below [`CRAWL_MU_MIN`] once H was indefinite at μ = 0 after a
+//! step had been accepted). While μ = 0
 //! the Hessian is first tried without factoring it: conjugate gradients on the exact H,
 //! preconditioned by the last factorisation (of an earlier iterate's H), which near the
 //! optimum changes little; a few iterations cost far less than a factorisation, and when they do not converge (or
@@ -497,6 +499,26 @@ fn raise(mu: f64, jump: f64) -> f64 {
     }
 }
 
+/// [`raise`] within a level: from μ = 0 to `jump` while no step has been accepted (`jump`
+/// is `Some`), else to [`MU_MIN`], and then the level's floor for a shrinking μ drops to
+/// [`CRAWL_MU_MIN`] (see there). Returns (μ, floor).
+fn raise_in(mu: f64, jump: Option<f64>, floor: f64) -> (f64, f64) {
+    let floor = if mu == 0.0 && jump.is_none() { CRAWL_MU_MIN } else { floor };
+    (raise(mu, jump.unwrap_or(0.0)), floor)
+}
+
+/// The floor of a shrinking μ in a level where H was found indefinite at μ = 0 after a
+/// step had been accepted: a flat, slightly non-convex valley, where H's least eigenvalue
+/// is a small negative multiple of its mean diagonal. With the floor at [`MU_MIN`] every
+/// iteration there took a step damped by MU_MIN (the model's own curvature along the
+/// valley swamped by it) after a failed factorisation at 0: the heads demo with its keys
+/// reversed (`scripts/gen-variants.py`) crawled 200 iterations at 64 steps, U falling
+/// 4e-6 relative per step, and stopped unconverged after 72 s; with this floor μ settles
+/// near the valley's own curvature and the level converges in 106 iterations (26 s). The
+/// reference, scale and 3D cases never meet it, except the vase's 2-step level (one
+/// iteration fewer).
+pub const CRAWL_MU_MIN: f64 = 1e-10;
+
 /// Work counted over one level.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct NewtonStats {
@@ -635,6 +657,9 @@ pub fn minimize(
     let mut mu_reg = 0.0f64;
     // Where μ goes from 0 until a step is accepted (then from MU_MIN).
     let mut jump = Some(s.first_damping);
+    // The smallest damping a shrinking μ keeps before it goes to 0: MU_MIN, until H itself
+    // is found indefinite after a step was accepted, then CRAWL_MU_MIN.
+    let mut mu_floor = MU_MIN;
     let mut ncg = NewtonCg::new(n);
     let mut last = (f64::INFINITY, f64::INFINITY);
     for it in 0..s.max_iterations {
@@ -686,7 +711,7 @@ pub fn minimize(
                     }
                     Err(k) => {
                         stats.cg_iterations += k;
-                        mu_reg = raise(mu_reg, jump.unwrap_or(0.0));
+                        (mu_reg, mu_floor) = raise_in(mu_reg, jump, mu_floor);
                         continue;
                     }
                 }
@@ -707,7 +732,7 @@ pub fn minimize(
                 let shift = mu_reg * scale;
                 if single {
                     if !factor.factor_single(&values, shift) {
-                        mu_reg = raise(mu_reg, jump.unwrap_or(0.0));
+                        (mu_reg, mu_floor) = raise_in(mu_reg, jump, mu_floor);
                         continue;
                     }
                     factor.undamped = mu_reg == 0.0;
@@ -737,7 +762,7 @@ pub fn minimize(
                     }
                     exact = true;
                     if !factor.solve(&shifted, &mut p) {
-                        mu_reg = raise(mu_reg, jump.unwrap_or(0.0));
+                        (mu_reg, mu_floor) = raise_in(mu_reg, jump, mu_floor);
                         continue;
                     }
                     factor.undamped = mu_reg == 0.0;
@@ -746,14 +771,14 @@ pub fn minimize(
             let slope = dot(&g, &p);
             if !slope.is_finite() || slope >= 0.0 {
                 if !by_cg {
-                    mu_reg = raise(mu_reg, jump.unwrap_or(0.0));
+                    (mu_reg, mu_floor) = raise_in(mu_reg, jump, mu_floor);
                 }
                 continue;
             }
             let decrement = -slope;
             // A damped decrement underestimates the true one; trust it only for tiny μ.
             // The stop tests read factored steps and CG steps solved to `tight` only.
-            if exact && mu_reg < MU_MIN && (decrement <= s.rtol * e.abs() || decrement <= s.atol) {
+            if exact && mu_reg == 0.0 && (decrement <= s.rtol * e.abs() || decrement <= s.atol) {
                 return Some(LevelOutcome {
                     iterations: it,
                     energy: e,
@@ -781,7 +806,7 @@ pub fn minimize(
                     }
                     // A full step trusts the model more, a shortened one less.
                     mu_reg = if alpha == 1.0 { mu_reg / 10.0 } else { mu_reg * 10.0 };
-                    if mu_reg < MU_MIN {
+                    if mu_reg < mu_floor {
                         mu_reg = 0.0;
                     }
                     accepted = true;
@@ -799,7 +824,7 @@ pub fn minimize(
                     }
                     // A conjugate-gradient step that fails is retried exactly first.
                     if !by_cg {
-                        mu_reg = raise(mu_reg, jump.unwrap_or(0.0));
+                        (mu_reg, mu_floor) = raise_in(mu_reg, jump, mu_floor);
                     }
                 }
             }
