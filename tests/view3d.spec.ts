@@ -393,17 +393,21 @@ test('errors: a bad problem file and a bad surface file are named; cancel stops 
   await expect(page.locator('#status')).toContainText('The solve failed');
   const err = await page.evaluate(() => window.__view3d.error);
   expect(err?.code).toBe('bad-material');
-  // Cancel: the vase at 32 steps (at 8 it is solved in under a second, and the click on
-  // Cancel could land after the solve had finished).
-  await page.locator('#steps').selectOption('32');
+  // Cancel: the vase reloaded (its demo click solves at the URL's 8 steps, whatever the
+  // select says: let it finish), then a 64-step solve cancelled at once. Only 64 steps run
+  // long enough: at 8 or 32 the solve could end before the click, which also waits for the
+  // page thread (busy with the elevation maps after a load), and then waited for a Cancel
+  // that stayed disabled.
   await page.locator('[data-demo=vase]').click();
+  await solved3(page, 2);
+  await page.locator('#steps').selectOption('64');
   await expect(page.locator('#cancel')).toBeEnabled();
   await page.locator('#cancel').click();
   await expect(page.locator('#status')).toHaveText(/^Cancelled\./);
   await expect(page.locator('#solve')).toBeEnabled();
   // Cancel after a ladder level has come: its coarse path stays, said to be unfinished
-  // (64 steps: the finer levels take long enough to cancel in between).
-  await page.locator('#steps').selectOption('64');
+  // (64 steps again: the finer levels take long enough to cancel in between).
+  await page.locator('#solve').click();
   await page.waitForFunction(() => (window.__view3d.preview?.nFrames ?? 0) > 0, null, { timeout: 30_000 });
   await page.locator('#cancel').click();
   await expect(page.locator('#status')).toContainText('Cancelled. Shown: the unfinished coarse path of ladder level');
@@ -411,9 +415,9 @@ test('errors: a bad problem file and a bad surface file are named; cancel stops 
   expect(kept?.cancelled).toBe(true);
   expect(kept!.nFrames).toBeLessThan(65);
   await expect(page.locator('#frame-label')).toHaveText(new RegExp(` / ${kept!.nFrames - 1}$`));
-  expect(await page.evaluate(() => window.__view3d.solves)).toBe(1);
+  expect(await page.evaluate(() => window.__view3d.solves)).toBe(2);
   await page.locator('#steps').selectOption('8');
-  await solved3(page, 2);
+  await solved3(page, 3);
   expect(await page.evaluate(() => window.__view3d.preview)).toBeNull();
   await expect(page.locator('#status')).toHaveAttribute('data-state', 'ready');
   expectNoProblems(problems);
