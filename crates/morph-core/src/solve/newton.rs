@@ -500,8 +500,9 @@ fn raise(mu: f64, jump: f64) -> f64 {
 }
 
 /// [`raise`] within a level: from μ = 0 to `jump` while no step has been accepted (`jump`
-/// is `Some`), else to [`MU_MIN`], and then the level's floor for a shrinking μ drops to
-/// [`CRAWL_MU_MIN`] (see there). Returns (μ, floor).
+/// is `Some`), else to [`MU_MIN`], and then (H at μ = 0 did not serve after a step: not
+/// positive definite, or its step no descent) the level's floor for a shrinking μ drops to
+/// [`CRAWL_MU_MIN`]. Returns (μ, floor).
 fn raise_in(mu: f64, jump: Option<f64>, floor: f64) -> (f64, f64) {
     let floor = if mu == 0.0 && jump.is_none() { CRAWL_MU_MIN } else { floor };
     (raise(mu, jump.unwrap_or(0.0)), floor)
@@ -514,9 +515,9 @@ fn raise_in(mu: f64, jump: Option<f64>, floor: f64) -> (f64, f64) {
 /// valley swamped by it) after a failed factorisation at 0: the heads demo with its keys
 /// reversed (`scripts/gen-variants.py`) crawled 200 iterations at 64 steps, U falling
 /// 4e-6 relative per step, and stopped unconverged after 72 s; with this floor μ settles
-/// near the valley's own curvature and the level converges in 106 iterations (26 s). The
-/// reference, scale and 3D cases never meet it, except the vase's 2-step level (one
-/// iteration fewer).
+/// near the valley's own curvature and the level converges in 106 iterations (26 s). Of
+/// the reference, scale and 3D cases only the vase's 2-step level (one iteration fewer)
+/// and the 1 000-quad bar (one more) meet it.
 pub const CRAWL_MU_MIN: f64 = 1e-10;
 
 /// Work counted over one level.
