@@ -339,6 +339,38 @@ impl ScatterTable {
     }
 }
 
+/// Element steps (steps × quads) from which [`HessianPattern::assemble_on`] splits an
+/// assembly over two threads: a spawned thread costs tens of microseconds, an element
+/// step's Hessian about one (2D) to five (shell) microseconds. From 500 (the vase from
+/// 16 steps on) the vase solved in 1.10–1.18 s against 1.21–1.37 s on one thread, the
+/// heads in 0.81–0.92 s against 0.93–0.96 s; bar-arch (896 at 64 steps) was unchanged.
+pub const THREADED_ELEMENT_STEPS: usize = 500;
+
+/// (a(), b()): b on a thread of its own in a build with the `threads` feature.
+#[cfg(feature = "threads")]
+fn both<A: Send, B: Send>(a: impl FnOnce() -> A + Send, b: impl FnOnce() -> B + Send) -> (A, B) {
+    std::thread::scope(|scope| {
+        let b = scope.spawn(b);
+        let a = a();
+        (a, b.join().expect("an assembly thread panicked"))
+    })
+}
+
+/// (a(), b()), one after the other: a build without threads (the wasm core).
+#[cfg(not(feature = "threads"))]
+fn both<A, B>(a: impl FnOnce() -> A, b: impl FnOnce() -> B) -> (A, B) {
+    (a(), b())
+}
+
+/// Where [`HessianPattern::assemble_steps`] adds: `grad` and `values` start at free index
+/// `grad_base` and value `value_base` of the whole.
+struct StepOut<'a> {
+    grad: &'a mut [f64],
+    grad_base: usize,
+    values: &'a mut [f64],
+    value_base: usize,
+}
+
 impl HessianPattern {
     /// Build the pattern for `mesh` over `n_frames` frames with free map `fm`.
     pub fn new(mesh: &Mesh, n_frames: usize, fm: &FreeMap) -> HessianPattern {
@@ -453,19 +485,100 @@ impl HessianPattern {
         grad: &mut [f64],
         values: &mut [f64],
     ) -> Option<f64> {
+        self.assemble_on(mesh, f, coords, fm, grad, values, 1)
+    }
+
+    /// [`HessianPattern::assemble`], split over two threads unless `threads` is 1 (0: every
+    /// core) and if there are at least [`THREADED_ELEMENT_STEPS`] element steps: the steps
+    /// before and after the middle frame at once (their writes touch disjoint frames, so
+    /// disjoint ranges of `grad` and `values`), then the two steps at it. The same values
+    /// up to the order of the sums. The halves run one after the other in a build without
+    /// the crate's `threads` feature (the wasm core), which never asks for them.
+    #[allow(clippy::too_many_arguments)]
+    pub fn assemble_on(
+        &self,
+        mesh: &Mesh,
+        f: Functional,
+        coords: &[f64],
+        fm: &FreeMap,
+        grad: &mut [f64],
+        values: &mut [f64],
+        threads: usize,
+    ) -> Option<f64> {
+        grad.iter_mut().for_each(|g| *g = 0.0);
+        values.iter_mut().for_each(|v| *v = 0.0);
+        let n_frames = coords.len() / (mesh.node_dofs() * mesh.n_nodes);
+        if threads != 1 && n_frames >= 4 && (n_frames - 1) * mesh.quads.len() >= THREADED_ELEMENT_STEPS {
+            return self.assemble_halves(mesh, f, coords, fm, grad, values);
+        }
+        self.assemble_steps(mesh, f, coords, fm, 1..n_frames, StepOut { grad, grad_base: 0, values, value_base: 0 })
+    }
+
+    /// Frames from `from` on: the first free index and the first value of their slots.
+    fn bases_from(&self, fm: &FreeMap, from: usize) -> (usize, usize) {
+        match fm.slot[from..].iter().flatten().next() {
+            Some(&s) => (s * fm.per_frame, self.col_ptr[s * fm.per_frame] as usize),
+            None => (fm.n_free, self.row_idx.len()),
+        }
+    }
+
+    /// [`HessianPattern::assemble_on`]'s split (`grad` and `values` zeroed).
+    fn assemble_halves(
+        &self,
+        mesh: &Mesh,
+        f: Functional,
+        coords: &[f64],
+        fm: &FreeMap,
+        grad: &mut [f64],
+        values: &mut [f64],
+    ) -> Option<f64> {
+        let n_frames = coords.len() / (mesh.node_dofs() * mesh.n_nodes);
+        let k = n_frames / 2;
+        // Steps 1..k write frames 0..k−1, steps k+2.. frames k+1..; steps k and k+1 last.
+        let ((ga, va), (gb, vb)) = (self.bases_from(fm, k), self.bases_from(fm, k + 1));
+        let (grad_a, grad_rest) = grad.split_at_mut(ga);
+        let (values_a, values_rest) = values.split_at_mut(va);
+        let late = || {
+            let out = StepOut {
+                grad: &mut grad_rest[gb - ga..],
+                grad_base: gb,
+                values: &mut values_rest[vb - va..],
+                value_base: vb,
+            };
+            self.assemble_steps(mesh, f, coords, fm, k + 2..n_frames, out)
+        };
+        let early = || {
+            let out = StepOut { grad: grad_a, grad_base: 0, values: values_a, value_base: 0 };
+            self.assemble_steps(mesh, f, coords, fm, 1..k, out)
+        };
+        let (e_a, e_b) = both(early, late);
+        let middle =
+            self.assemble_steps(mesh, f, coords, fm, k..k + 2, StepOut { grad, grad_base: 0, values, value_base: 0 })?;
+        Some(e_a? + e_b? + middle)
+    }
+
+    /// Add steps `steps` (step i from frame i−1 to i) into `out` (not zeroed); their energy.
+    fn assemble_steps(
+        &self,
+        mesh: &Mesh,
+        f: Functional,
+        coords: &[f64],
+        fm: &FreeMap,
+        steps: std::ops::Range<usize>,
+        out: StepOut<'_>,
+    ) -> Option<f64> {
+        let StepOut { grad, grad_base, values, value_base } = out;
         let nd = mesh.node_dofs();
         let ne = self.ne;
         let m = nd * mesh.n_nodes;
-        let n_frames = coords.len() / m;
         let pf = fm.per_frame;
-        grad.iter_mut().for_each(|g| *g = 0.0);
-        values.iter_mut().for_each(|v| *v = 0.0);
         let mut total = 0.0;
         let mut ge = [0.0; 2 * MAX_EDOFS];
         let mut he = vec![0.0; 4 * ne * ne];
         let mut scratch = vec![0.0; if f.step == StepEnergy::Paper { 0 } else { 4 * ne * ne }];
         let (mut ep, mut ec) = ([0.0; MAX_EDOFS], [0.0; MAX_EDOFS]);
-        for i in 1..n_frames {
+        let base = |s: usize| self.col_ptr[s * pf] as usize - value_base;
+        for i in steps {
             let (sp, sc) = (fm.slot[i - 1], fm.slot[i]);
             let (xp, xc) = (&coords[(i - 1) * m..i * m], &coords[i * m..(i + 1) * m]);
             if sp.is_none() && sc.is_none() {
@@ -484,11 +597,11 @@ impl HessianPattern {
                     for k in 0..nd {
                         let ip = fm.free[(i - 1) * m + nd * node + k];
                         if ip != FIXED {
-                            grad[ip as usize] += ge[nd * a + k];
+                            grad[ip as usize - grad_base] += ge[nd * a + k];
                         }
                         let ic = fm.free[i * m + nd * node + k];
                         if ic != FIXED {
-                            grad[ic as usize] += ge[ne + nd * a + k];
+                            grad[ic as usize - grad_base] += ge[ne + nd * a + k];
                         }
                     }
                 }
@@ -496,13 +609,13 @@ impl HessianPattern {
                 // frame i−1, row in frame i).
                 let same = |s: usize| if self.has_next[s] { &self.same_full } else { &self.same_last };
                 if let Some(s) = sp {
-                    same(s).add(q, &he, 0, self.col_ptr[s * pf] as usize, values);
+                    same(s).add(q, &he, 0, base(s), values);
                 }
                 if let Some(s) = sc {
-                    same(s).add(q, &he, ne * 2 * ne + ne, self.col_ptr[s * pf] as usize, values);
+                    same(s).add(q, &he, ne * 2 * ne + ne, base(s), values);
                 }
                 if let (Some(s), Some(_)) = (sp, sc) {
-                    self.cross.add(q, &he, ne, self.col_ptr[s * pf] as usize, values);
+                    self.cross.add(q, &he, ne, base(s), values);
                 }
             }
         }

@@ -179,3 +179,59 @@ fn linearised_rotation_is_free_only_under_the_paper_energy() {
         assert!(sym > 1e-3 * theta * theta, "θ = {theta}: symmetric U = {sym}");
     }
 }
+
+/// The assembly split at the middle frame ([`HessianPattern::assemble_on`] with two
+/// threads, or its halves one after the other without the `threads` feature) adds the
+/// same energy, gradient and Hessian as the one pass, entry for entry up to round-off:
+/// with the middle key fixed on either side of the split frame, with pinned nodes and
+/// both step energies. A half written into the other's range, or a step left out or
+/// counted twice, fails it.
+#[test]
+fn split_assembly_matches_one_pass() {
+    let (mesh, x0) = grid(6, 9, &[0.3, -0.7, 0.5, 0.1, -0.2]);
+    let rotated = |a: f64, s: f64| -> Vec<f64> {
+        x0.chunks(2)
+            .flat_map(|p| [s * (a.cos() * p[0] - a.sin() * p[1]), s * (a.sin() * p[0] + a.cos() * p[1])])
+            .collect()
+    };
+    let (lam, mu) = Material::new(1.0, 0.3).unwrap().plane_stress_lame();
+    for (steps, key_frame) in [(40, None), (40, Some(20)), (41, Some(20)), (41, Some(21)), (44, Some(23))] {
+        let keys: Vec<Vec<f64>> = match key_frame {
+            None => vec![x0.clone(), rotated(1.2, 1.1)],
+            Some(_) => vec![x0.clone(), rotated(0.7, 0.9), rotated(1.4, 1.2)],
+        };
+        let per = if key_frame.is_some() { steps / 2 } else { steps };
+        let mut path = linear_path(&keys, per, 2);
+        let nf = path.n_frames;
+        let m = 2 * mesh.n_nodes;
+        for (i, v) in path.coords[m..(nf - 1) * m].iter_mut().enumerate() {
+            *v += 0.02 * ((i * 7919) % 13) as f64 / 13.0;
+        }
+        let mut is_key = vec![false; nf];
+        is_key[0] = true;
+        is_key[nf - 1] = true;
+        if key_frame.is_some() {
+            is_key[per] = true;
+        }
+        let fm = FreeMap::new(mesh.n_nodes, 2, nf, &is_key, &fixed_coordinates(&mesh, &[0, 5]));
+        let pat = HessianPattern::new(&mesh, nf, &fm);
+        assert!((nf - 1) * mesh.quads.len() >= morph_core::energy::THREADED_ELEMENT_STEPS);
+        for step in [StepEnergy::Paper, StepEnergy::Symmetric] {
+            let fun = Functional { lam, mu, step };
+            let (mut g1, mut v1) = (vec![0.0; fm.n_free], vec![0.0; pat.row_idx.len()]);
+            let (mut g2, mut v2) = (vec![1.0; fm.n_free], vec![1.0; pat.row_idx.len()]);
+            let e1 = pat.assemble_on(&mesh, fun, &path.coords, &fm, &mut g1, &mut v1, 1).unwrap();
+            let e2 = pat.assemble_on(&mesh, fun, &path.coords, &fm, &mut g2, &mut v2, 2).unwrap();
+            let close = |a: f64, b: f64, scale: f64| (a - b).abs() <= 1e-12 * scale;
+            assert!(close(e1, e2, e1), "{steps} steps, key at {key_frame:?}: U {e1} vs {e2}");
+            let gs = g1.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+            let vs = v1.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+            for (i, (a, b)) in g1.iter().zip(&g2).enumerate() {
+                assert!(close(*a, *b, gs), "{steps} steps, key at {key_frame:?}: gradient {i}: {a} vs {b}");
+            }
+            for (i, (a, b)) in v1.iter().zip(&v2).enumerate() {
+                assert!(close(*a, *b, vs), "{steps} steps, key at {key_frame:?}: Hessian value {i}: {a} vs {b}");
+            }
+        }
+    }
+}

@@ -8,8 +8,9 @@
 //! ```
 //! The path file goes to stdout unless `-o` is given; per-level progress goes to stderr.
 //! Exit code 0 on success, 1 on a bad problem or failed solve, 2 on bad usage.
-//! `--threads N` (N > 1, or 0 for every core) needs a build with the `threads` feature
-//! (`cargo build --release --features threads`); the default is one thread.
+//! `--threads N` (N > 1, or 0 for every core: the Hessian assembly on two threads) needs a
+//! build with the `threads` feature (`cargo build --release --features threads`); the
+//! default is one thread.
 
 use morph_core::metrics;
 use morph_core::output::{parse_path_json, path_json};

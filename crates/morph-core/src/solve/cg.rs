@@ -56,15 +56,15 @@ pub struct CgOutcome {
     pub rz0: f64,
     /// rᵀM⁻¹r at the last preconditioner application.
     pub rz: f64,
-    /// ‖b − (H + shift·I)x‖ / ‖b‖, the true residual.
+    /// ‖b − (H + shift·I)x‖ / ‖b‖, the true residual (NaN where the test did not read it).
     pub relative_residual: f64,
 }
 
 /// Solve (H + shift·I) x = b by conjugate gradients preconditioned with `precond`
 /// (z = M⁻¹r, M symmetric positive definite, ≈ H + shift·I) from x = 0, until `done(rz0, rz, ‖r‖/‖b‖)` holds (rz = rᵀM⁻¹r, rz0
-/// its first value): checked on the recurrence's residual, then confirmed on the true
-/// residual b − (H + shift·I)x (the recurrence drifts in round-off). A solve that ran
-/// out of iterations can go on with [`resume`].
+/// its first value): checked on the recurrence's residual, then, where the test reads
+/// the residual, confirmed on the true one b − (H + shift·I)x (the recurrence drifts in
+/// round-off). A solve that ran out of iterations can go on with [`resume`].
 #[allow(clippy::too_many_arguments)]
 pub fn pcg(
     col_ptr: &[u32],
@@ -131,9 +131,15 @@ pub fn resume(
             return Err((CgFailure::Preconditioner, it));
         }
         if done(rz0, rz_new, dot(&w.r, &w.r).sqrt() / bn) {
-            sym_matvec(col_ptr, row_idx, values, shift, x, &mut w.q);
-            let true_r = b.iter().zip(&w.q).map(|(bi, qi)| (bi - qi) * (bi - qi)).sum::<f64>().sqrt() / bn;
-            if done(rz0, rz_new, true_r) {
+            // A test that passes whatever the residual (Newton's on the factor reads rz
+            // only) needs no product with H to confirm it.
+            let true_r = if done(rz0, rz_new, f64::INFINITY) {
+                f64::NAN
+            } else {
+                sym_matvec(col_ptr, row_idx, values, shift, x, &mut w.q);
+                b.iter().zip(&w.q).map(|(bi, qi)| (bi - qi) * (bi - qi)).sum::<f64>().sqrt() / bn
+            };
+            if true_r.is_nan() || done(rz0, rz_new, true_r) {
                 w.rz = rz_new;
                 return Ok(CgOutcome { iterations: it, rz0, rz: rz_new, relative_residual: true_r });
             }

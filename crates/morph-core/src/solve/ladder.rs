@@ -501,6 +501,7 @@ fn run_levels(
         let frames = path.n_frames;
         let mut obj = Objective::new(mesh, f, frames, &fm, std::mem::take(&mut path.coords));
         (obj.zero_energy, obj.zero_gradient) = (scale.zero_energy(), scale.zero_gradient());
+        obj.threads = opts.newton.threads;
         let mut stats = newton::NewtonStats::default();
         let mut user_cancelled = false;
         let mut cb = |it: &IterInfo| {

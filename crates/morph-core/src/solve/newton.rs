@@ -73,7 +73,6 @@ struct Factor<'p> {
     /// Whether that factorisation was of H itself (μ = 0): only such a factor preconditions
     /// CG steps before a factorisation is tried, and only such a factor is kept.
     undamped: bool,
-    par: Par,
 }
 
 /// Which factor of a [`Factor`] is valid.
@@ -179,7 +178,8 @@ impl Drop for Factor<'_> {
 }
 
 impl<'p> Factor<'p> {
-    fn new(pattern: &'p HessianPattern, symbolic: Rc<SymbolicCholesky<u32>>, par: Par) -> Option<Self> {
+    fn new(pattern: &'p HessianPattern, symbolic: Rc<SymbolicCholesky<u32>>) -> Option<Self> {
+        let par = Par::Seq;
         let n = pattern.n;
         let sym = SymbolicSparseColMatRef::new_checked(n, n, &pattern.col_ptr, None, &pattern.row_idx);
         let req = StackReq::any_of(&[
@@ -199,7 +199,6 @@ impl<'p> Factor<'p> {
             mem,
             valid: Precision::None,
             undamped: false,
-            par,
         })
     }
 
@@ -216,7 +215,7 @@ impl<'p> Factor<'p> {
             Precision::Double => LltRef::new(&self.symbolic, &self.l_values).solve_in_place_with_conj(
                 Conj::No,
                 MatMut::from_column_major_slice_mut(rhs, n, 1),
-                self.par,
+                Par::Seq,
                 MemStack::new(&mut self.mem),
             ),
             Precision::Single => {
@@ -225,7 +224,7 @@ impl<'p> Factor<'p> {
                 LltRef::new(&self.symbolic, &self.l_single).solve_in_place_with_conj(
                     Conj::No,
                     MatMut::from_column_major_slice_mut(&mut self.rhs_single, n, 1),
-                    self.par,
+                    Par::Seq,
                     MemStack::new(&mut self.mem),
                 );
                 for (r, &v) in rhs.iter_mut().zip(&self.rhs_single) {
@@ -242,7 +241,7 @@ impl<'p> Factor<'p> {
         if self.l_values.is_empty() {
             self.l_values = vec![0.0; self.symbolic.len_val()];
         }
-        let ok = factorize(&self.symbolic, self.pattern, values, &mut self.l_values, self.par, &mut self.mem);
+        let ok = factorize(&self.symbolic, self.pattern, values, &mut self.l_values, Par::Seq, &mut self.mem);
         self.valid = if ok { Precision::Double } else { Precision::None };
         if ok {
             self.apply(rhs);
@@ -266,7 +265,7 @@ impl<'p> Factor<'p> {
                 self.a_single[d] = (values[d] + shift) as f32;
             }
         }
-        let ok = factorize(&self.symbolic, self.pattern, &self.a_single, &mut self.l_single, self.par, &mut self.mem);
+        let ok = factorize(&self.symbolic, self.pattern, &self.a_single, &mut self.l_single, Par::Seq, &mut self.mem);
         self.valid = if ok { Precision::Single } else { Precision::None };
         ok
     }
@@ -486,6 +485,30 @@ enum Inner<'p> {
     TimeGrid(Box<TimeGrid>),
 }
 
+/// The decrement below which an undamped full Newton step ends the level without another
+/// iteration to confirm it: 0.1·√rtol·|U|. From there Newton's quadratic convergence
+/// reaches a decrement of order rtol·U. CG steps are solved tightly (to 1 % of rtol·U)
+/// only where this test or the decrement test may read them, below twice this (a CG
+/// decrement is within a factor 2 of gᵀM⁻¹g where the tests trust it). Below √rtol·U,
+/// as before, the vase at 32 and 64 steps solved its third step tightly (6–7 CG iterations
+/// against 3) for a decrement 3–9 times too large to stop on. CG iterations over the
+/// ladder: vase 85 → 80, bar-arch 62 → 56, swirl64 74 → 70, bar224 136 → 126 (one Newton
+/// iteration more), gymnast-ab 67 → 72 with one factorisation fewer; same energies.
+fn shortcut_below(rtol: f64, e: f64) -> f64 {
+    1e-1 * rtol.sqrt() * e.abs()
+}
+
+/// The stop after a full step ([`shortcut_below`]) needs the decrement to have fallen to
+/// at most this fraction of the step's before, as quadratic convergence does (the vase at
+/// 64 steps: 3.2e-12 → 3.4e-17). In a flat valley Newton converges linearly and each
+/// decrement is most of the last one: the vase with its keys reversed stopped at 64 steps
+/// on a decrement of 2.8e-8·U after one of 8.4e-8·U, with |∇U| = 3.6e-5 (6e-10 forward),
+/// its energy ≈ 2e-7 relative above the level's minimum; with this test it goes on to
+/// |∇U| = 5.8e-12 and an energy 2.9e-8 lower (136 → 158 iterations at 64 steps). Of the
+/// reference, scale, 3D and variant cases, only the ν = 0.45 variants of swirl64 and the
+/// vase and the reversed heads (106 → 108) take more iterations with it.
+const SUPERLINEAR: f64 = 1e-2;
+
 /// Smallest non-zero damping, relative to the mean Hessian diagonal.
 pub const MU_MIN: f64 = 1e-6;
 
@@ -568,8 +591,11 @@ pub struct NewtonSettings {
     /// the same iterations on every reference, scale and 3D case; the full μ instead of a
     /// tenth took more iterations on swirl16, swirl64 and the vase).
     pub first_damping: f64,
-    /// Threads for the factorisations and solves (faer over rayon): 1 is single-threaded
-    /// (the default, and the only choice without the crate's `threads` feature), 0 all cores.
+    /// Threads for the Hessian assembly ([`crate::energy::HessianPattern::assemble_on`]: two
+    /// at most): 1 is single-threaded (the default, and the only choice without the crate's
+    /// `threads` feature), 0 all cores. The factorisations and solves stay on one thread:
+    /// faer's own parallelism (`Par::rayon`) was slower on every case measured (the vase
+    /// 1.45–1.62 s → 1.97–2.19 s; swirl64 385–479 ms → 1 063–1 089 ms).
     pub threads: usize,
 }
 
@@ -589,18 +615,8 @@ impl Default for NewtonSettings {
     }
 }
 
-/// Whether this build can factor on several threads (the `threads` feature).
+/// Whether this build can assemble on several threads (the `threads` feature).
 pub const THREADS_AVAILABLE: bool = cfg!(feature = "threads");
-
-/// faer's parallelism for `threads` (see [`NewtonSettings::threads`]).
-fn parallelism(threads: usize) -> Par {
-    #[cfg(feature = "threads")]
-    if threads != 1 {
-        return Par::rayon(threads);
-    }
-    let _ = threads;
-    Par::Seq
-}
 
 /// Minimise `obj` from its current coordinates. `on_iter` sees every iteration and may
 /// cancel by returning false (then `None`).
@@ -639,7 +655,7 @@ pub fn minimize(
                 // The space-time analysis is not needed further: it is dropped here.
                 Some(tg) => (Inner::TimeGrid(Box::new(tg)), false),
                 None => {
-                    let mut factor = Factor::new(pattern, symbolic, parallelism(s.threads))?;
+                    let mut factor = Factor::new(pattern, symbolic)?;
                     if let Some(kept) = kept.filter(|_| s.kept_factor) {
                         factor.adopt(kept);
                     }
@@ -663,6 +679,8 @@ pub fn minimize(
     let mut mu_floor = MU_MIN;
     let mut ncg = NewtonCg::new(n);
     let mut last = (f64::INFINITY, f64::INFINITY);
+    // The decrement of the last step tried (for [`SUPERLINEAR`]).
+    let mut last_decrement = f64::INFINITY;
     for it in 0..s.max_iterations {
         let e = obj.hessian(pattern, &x, &mut g, &mut values)?;
         let gn = norm(&g);
@@ -698,8 +716,9 @@ pub fn minimize(
         // the last factorisation; a failure costs at most half a factorisation's work.
         let mut try_cg =
             mu_reg == 0.0 && matches!(&inner, Inner::Direct(f) if f.valid != Precision::None && f.undamped);
-        // Below √rtol·U the stop after a full step may apply: solve to 1 % of rtol·U.
-        let tight = (s.rtol.sqrt() * e.abs(), 1e-2 * (s.rtol * e.abs()).max(s.atol));
+        // Where a stop test may read this step's decrement (it is within a factor 2 of
+        // gᵀM⁻¹g for an `exact` CG step), solve to 1 % of rtol·U.
+        let tight = (2.0 * shortcut_below(s.rtol, e), 1e-2 * (s.rtol * e.abs()).max(s.atol));
         for _attempt in 0..40 {
             let by_cg = std::mem::take(&mut try_cg);
             let exact;
@@ -787,13 +806,20 @@ pub fn minimize(
                     stop: StopReason::Converged,
                 });
             }
+            let previous = std::mem::replace(&mut last_decrement, decrement);
             match backtrack(obj, &x, e, &p, slope, 1.0, &mut x_new) {
                 Some((alpha, e_new)) => {
                     std::mem::swap(&mut x, &mut x_new);
-                    // An undamped full step from a decrement below √rtol·U lands, with
+                    // An undamped full step from a decrement below 0.1·√rtol·U lands, with
                     // Newton's quadratic convergence, at a decrement of order rtol·U or
-                    // less: stop without factoring once more to confirm it.
-                    if exact && alpha == 1.0 && mu_reg == 0.0 && decrement <= s.rtol.sqrt() * 1e-1 * e.abs() {
+                    // less: stop without factoring once more to confirm it, where the
+                    // decrements show that convergence ([`SUPERLINEAR`]).
+                    if exact
+                        && alpha == 1.0
+                        && mu_reg == 0.0
+                        && decrement <= shortcut_below(s.rtol, e)
+                        && decrement <= SUPERLINEAR * previous
+                    {
                         let gn = obj.gradient(&x, &mut g).map(|_| norm(&g)).unwrap_or(f64::NAN);
                         return Some(LevelOutcome {
                             iterations: it + 1,

@@ -21,6 +21,8 @@ pub struct Objective<'a> {
     /// linear blend is such a point, where the Hessian is indefinite and damped Newton
     /// steps vanish.
     pub zero_gradient: f64,
+    /// Threads for the Hessian assembly ([`HessianPattern::assemble_on`]; 1 by default).
+    pub threads: usize,
     full_grad: Vec<f64>,
 }
 
@@ -36,6 +38,7 @@ impl<'a> Objective<'a> {
             coords,
             zero_energy: 0.0,
             zero_gradient: 0.0,
+            threads: 1,
             full_grad: vec![0.0; n],
         }
     }
@@ -64,7 +67,7 @@ impl<'a> Objective<'a> {
     /// U, ∇U and the Hessian values in `pattern`'s layout.
     pub fn hessian(&mut self, pattern: &HessianPattern, x: &[f64], g: &mut [f64], values: &mut [f64]) -> Option<f64> {
         self.fm.scatter(x, &mut self.coords);
-        let e = pattern.assemble(self.mesh, self.functional, &self.coords, self.fm, g, values)?;
+        let e = pattern.assemble_on(self.mesh, self.functional, &self.coords, self.fm, g, values, self.threads)?;
         Some(e).filter(|e| e.is_finite() && g.iter().all(|v| v.is_finite()))
     }
 }
