@@ -1,7 +1,8 @@
-//! Newton's damping (`solve::newton`) on a level whose start lies in a flat, slightly
-//! non-convex valley: the heads demo with its keys reversed, whose 64-step optimum snaps
-//! while its 32-step one does not. Slow (about 30 s natively), so not in the default run:
-//! `cargo test --release --test newton -- --ignored`.
+//! Newton (`solve::newton`) on levels whose start lies in a flat, slightly non-convex
+//! valley, the 3D demos with their keys reversed: its damping on the heads, whose 64-step
+//! optimum snaps while its 32-step one does not (slow, about 30 s natively, so not in the
+//! default run: `cargo test --release --test newton -- --ignored`), and its stop test on
+//! the vase's 64-step level, where Newton converges linearly (as slow, as ignored).
 #![cfg(not(target_arch = "wasm32"))]
 
 use morph_core::solve::{solve, SolveOptions, StopReason};
@@ -20,4 +21,20 @@ fn the_reversed_heads_converge() {
     assert_eq!(last.stop, StopReason::Converged, "{last:?}");
     assert!(last.iterations < 150, "{last:?}");
     assert!(s.report.converged);
+}
+
+/// The stop after a full step trusts quadratic convergence; on the reversed vase's 64-step
+/// level Newton crawls (each decrement a third of the last), and without the superlinear
+/// check (`SUPERLINEAR`) the level stopped there "converged" at |∇U| = 3.6e-5 (6e-10
+/// forward), its energy 3e-8 relative above the minimum the check goes on to.
+#[test]
+#[ignore = "about 40 s; run with --ignored"]
+fn a_linear_crawl_does_not_stop_early() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../web/demos/3d/vase.json");
+    let mut p = Problem::from_json(&std::fs::read_to_string(path).unwrap()).unwrap();
+    p.keys.reverse();
+    let s = solve(&p, &SolveOptions::default(), &mut |_| true).unwrap();
+    let last = s.report.levels.last().unwrap();
+    assert_eq!((last.steps, last.stop), (64, StopReason::Converged), "{last:?}");
+    assert!(last.gradient_norm < 1e-7, "{last:?}");
 }

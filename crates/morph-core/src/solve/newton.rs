@@ -499,15 +499,17 @@ fn shortcut_below(rtol: f64, e: f64) -> f64 {
 }
 
 /// The stop after a full step ([`shortcut_below`]) needs the decrement to have fallen to
-/// at most this fraction of the step's before, as quadratic convergence does (the vase at
-/// 64 steps: 3.2e-12 → 3.4e-17). In a flat valley Newton converges linearly and each
-/// decrement is most of the last one: the vase with its keys reversed stopped at 64 steps
-/// on a decrement of 2.8e-8·U after one of 8.4e-8·U, with |∇U| = 3.6e-5 (6e-10 forward),
-/// its energy ≈ 2e-7 relative above the level's minimum; with this test it goes on to
-/// |∇U| = 5.8e-12 and an energy 2.9e-8 lower (136 → 158 iterations at 64 steps). Of the
-/// reference, scale, 3D and variant cases, only the ν = 0.45 variants of swirl64 and the
-/// vase and the reversed heads (106 → 108) take more iterations with it.
-const SUPERLINEAR: f64 = 1e-2;
+/// at most this fraction of the step's before, as it does where Newton converges fast (the
+/// vase at 64 steps: 3.2e-12 → 3.4e-17; swirl256's inexact multigrid-in-time steps: ×0.03).
+/// In a flat valley Newton converges linearly and each decrement is most of the last one:
+/// the vase with its keys reversed stopped at 64 steps on a decrement of 2.8e-8·U after
+/// one of 8.4e-8·U, with |∇U| = 3.6e-5 (6e-10 forward), its energy ≈ 3e-8 relative above
+/// the level's minimum; with this test it goes on to |∇U| = 3.3e-9 and that minimum
+/// (136 → 144 iterations at 64 steps). A hundredth instead cost swirl256 a ninth iteration
+/// at 64 steps and the ν = 0.45 variants of swirl64 and the vase one more each; with a
+/// tenth the reference, scale, 3D and variant cases do the iterations they did before,
+/// but for the reversed heads' crawl (106 → 112, with the tighter CG switch above).
+const SUPERLINEAR: f64 = 1e-1;
 
 /// Smallest non-zero damping, relative to the mean Hessian diagonal.
 pub const MU_MIN: f64 = 1e-6;
