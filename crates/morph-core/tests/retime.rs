@@ -8,7 +8,7 @@ use common::load_case;
 use morph_core::energy::{path_energy, FreeMap, Functional, HessianPattern, StepEnergy};
 use morph_core::path::{fixed_coordinates, insert_midpoints, Path};
 use morph_core::solve::objective::Objective;
-use morph_core::solve::retime::{retime, time_derivatives, TimeCurve, TimeWork, UNEVEN};
+use morph_core::solve::retime::{retime, retime_keeping, time_derivatives, TimeCurve, TimeWork, UNEVEN};
 use morph_core::solve::{solve, SolveOptions};
 use morph_core::Problem;
 
@@ -180,4 +180,24 @@ fn pins_stay_exactly_where_they_are() {
     for fr in 0..start.n_frames {
         assert_eq!(obj.coords[fr * m..fr * m + nd], start.coords[fr * m..fr * m + nd], "frame {fr}");
     }
+}
+
+/// The assembly the re-timing keeps for Newton's first iteration is at the path it ended
+/// on, value for value what a fresh assembly there gives: handing Newton one from before
+/// the last accepted step would start the level from the wrong model.
+#[test]
+fn the_kept_assembly_is_at_the_final_path() {
+    let (p, start) = doubled_start("scale/swirl16", 8);
+    let steps = 16;
+    let (fm, f, _) = level(&p, &start, steps);
+    let mut obj = Objective::new(&p.mesh, f, start.n_frames, &fm, start.coords.clone());
+    let pattern = HessianPattern::new(&p.mesh, start.n_frames, &fm);
+    let mut kept = None;
+    let stats = retime_keeping(&mut obj, &pattern, steps, &p.pins, &mut kept).expect("re-timed");
+    assert!(stats.iterations > 1, "{stats:?}");
+    let kept = kept.expect("the last assembly was at the final path");
+    assert_eq!(kept.x, obj.unknowns());
+    let (mut g, mut values) = (vec![0.0; fm.n_free], vec![0.0; pattern.row_idx.len()]);
+    let e = obj.hessian(&pattern, &kept.x, &mut g, &mut values).unwrap();
+    assert_eq!((kept.energy, &kept.gradient, &kept.values), (e, &g, &values));
 }

@@ -522,11 +522,14 @@ fn run_levels(
         let mut retimed = 0;
         let outcome = match (opts.method, &pattern) {
             (Method::Newton, Some(pattern)) => {
-                // A doubled level's start, re-timed where it is uneven in time.
+                // A doubled level's start, re-timed where it is uneven in time; Newton
+                // starts from the re-timing's last assembly.
+                let mut assembled = None;
                 if li > 0 {
-                    retimed = retime::retime(&mut obj, pattern, s, &problem.pins).map_or(0, |r| r.iterations);
+                    retimed = retime::retime_keeping(&mut obj, pattern, s, &problem.pins, &mut assembled)
+                        .map_or(0, |r| r.iterations);
                 }
-                newton::minimize(&mut obj, pattern, &newton_settings, &mut stats, &mut cb)
+                newton::minimize(&mut obj, pattern, &newton_settings, &mut stats, &mut cb, assembled)
             }
             (Method::Lbfgs, _) => lbfgs::minimize(&mut obj, &opts.first_order, &mut cb),
             _ => gradient::minimize(&mut obj, &opts.first_order, &mut cb),

@@ -40,7 +40,7 @@
 //! ‖∇U‖ ≤ its `zero_gradient` (stationary at the problem's scale).
 
 use super::cg;
-use super::objective::{backtrack, dot, norm, Objective};
+use super::objective::{backtrack, dot, norm, Assembled, Objective};
 use super::ordering;
 use super::timegrid::{self, TimeGrid};
 use super::{IterInfo, LevelOutcome, StopReason};
@@ -621,13 +621,15 @@ impl Default for NewtonSettings {
 pub const THREADS_AVAILABLE: bool = cfg!(feature = "threads");
 
 /// Minimise `obj` from its current coordinates. `on_iter` sees every iteration and may
-/// cancel by returning false (then `None`).
+/// cancel by returning false (then `None`). `first`, an assembly at exactly the current
+/// unknowns (the re-timing's last), stands in for the first iteration's.
 pub fn minimize(
     obj: &mut Objective,
     pattern: &HessianPattern,
     s: &NewtonSettings,
     stats: &mut NewtonStats,
     on_iter: &mut dyn FnMut(&IterInfo) -> bool,
+    first: Option<Assembled>,
 ) -> Option<LevelOutcome> {
     let n = obj.fm.n_free;
     let mut x = obj.unknowns();
@@ -683,8 +685,15 @@ pub fn minimize(
     let mut last = (f64::INFINITY, f64::INFINITY);
     // The decrement of the last step tried (for [`SUPERLINEAR`]).
     let mut last_decrement = f64::INFINITY;
+    let mut first = first.filter(|a| a.x == x && a.gradient.len() == n && a.values.len() == nnz);
     for it in 0..s.max_iterations {
-        let e = obj.hessian(pattern, &x, &mut g, &mut values)?;
+        let e = match first.take() {
+            Some(a) => {
+                (g, values) = (a.gradient, a.values);
+                a.energy
+            }
+            None => obj.hessian(pattern, &x, &mut g, &mut values)?,
+        };
         let gn = norm(&g);
         last = (e, gn);
         if !on_iter(&IterInfo { iteration: it, energy: e, gradient_norm: gn }) {

@@ -72,6 +72,15 @@ impl<'a> Objective<'a> {
     }
 }
 
+/// A Hessian assembly kept for the next solver at the same point: U, ∇U and the values in
+/// the pattern's layout at unknowns `x` (the re-timing's last, Newton's first).
+pub struct Assembled {
+    pub x: Vec<f64>,
+    pub energy: f64,
+    pub gradient: Vec<f64>,
+    pub values: Vec<f64>,
+}
+
 /// Euclidean norm.
 pub fn norm(v: &[f64]) -> f64 {
     v.iter().map(|a| a * a).sum::<f64>().sqrt()

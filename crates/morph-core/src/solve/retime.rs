@@ -28,7 +28,7 @@
 //! frames along the path lowered U yet cost Newton iterations (bar-arch at 32 steps: 5
 //! instead of 3).
 
-use super::objective::{dot, sym_matvec, Objective};
+use super::objective::{dot, sym_matvec, Assembled, Objective};
 use crate::energy::{path_energy, FreeMap, HessianPattern, FIXED};
 use crate::mesh::Mesh;
 use crate::path::gauge_nodes;
@@ -229,6 +229,18 @@ fn free_part(fm: &FreeMap, f: usize, v: &[f64], out: &mut [f64]) {
 /// stay exactly where they are. Keys stay; frames keep their order in time. `None` if
 /// nothing was re-timed (no segment uneven, or U undefined at the start).
 pub fn retime(obj: &mut Objective, pattern: &HessianPattern, steps: usize, pins: &[usize]) -> Option<RetimeStats> {
+    retime_keeping(obj, pattern, steps, pins, &mut None)
+}
+
+/// [`retime`], leaving in `keep` its last Hessian assembly if that was at the path it
+/// ends on (the level's Newton then starts from it instead of assembling it again).
+pub fn retime_keeping(
+    obj: &mut Objective,
+    pattern: &HessianPattern,
+    steps: usize,
+    pins: &[usize],
+    keep: &mut Option<Assembled>,
+) -> Option<RetimeStats> {
     let mesh = obj.mesh;
     let (m, n_frames) = (mesh.node_dofs() * mesh.n_nodes, obj.n_frames);
     if steps < 2 {
@@ -252,8 +264,11 @@ pub fn retime(obj: &mut Objective, pattern: &HessianPattern, steps: usize, pins:
     let mut e = e0;
     let mut trial = obj.coords.clone();
     let mut work = TimeWork::new(obj, pattern, pins);
+    // U and the unknowns of the last assembly in `work`.
+    let mut assembled = None;
     for _ in 0..MAX_ITERATIONS {
         let Some(d) = time_derivatives(obj, pattern, &curves, (steps, &s, &moving), &mut work) else { break };
+        assembled = Some((d.energy, obj.unknowns()));
         stats.iterations += 1;
         let Some((delta, decrement)) = damped_step(&d, &moving) else { break };
         if decrement <= RTOL * e {
@@ -289,6 +304,14 @@ pub fn retime(obj: &mut Objective, pattern: &HessianPattern, steps: usize, pins:
         }
     }
     stats.energy_after = e;
+    // The last assembly is at the final path unless a step was taken after it (the
+    // iteration limit).
+    *keep = assembled.filter(|(_, x)| *x == obj.unknowns()).map(|(energy, x)| Assembled {
+        x,
+        energy,
+        gradient: std::mem::take(&mut work.g),
+        values: std::mem::take(&mut work.values),
+    });
     Some(stats)
 }
 
