@@ -54,8 +54,8 @@ pub enum MorphError {
     /// The sparse Cholesky factorisation could not be set up (out of memory, or an index
     /// overflow of the symbolic analysis).
     FactorizationFailed(String),
-    /// The estimated solve work or memory (unknowns × factor fill) is beyond the limit:
-    /// `message` gives the estimate and the limit.
+    /// The estimated solve memory (the direct factor's and multigrid in time's) is beyond
+    /// the limit: `message` gives the estimates and the limit.
     WorkTooLarge(String),
     /// A JavaScript argument of the wrong type or value at the wasm boundary: `name` is
     /// the parameter.

@@ -7,8 +7,9 @@ mod common;
 
 use morph_core::energy::{FreeMap, HessianPattern};
 use morph_core::path::fixed_coordinates;
-use morph_core::solve::budget::{factor_entries, MAX_FACTOR_BYTES};
-use morph_core::solve::{solve, work_estimate, SolveOptions};
+use morph_core::solve::budget::{factor_entries, time_grid_bytes, MAX_FACTOR_BYTES};
+use morph_core::solve::timegrid::block_factor_entries;
+use morph_core::solve::{solve, time_grid_estimate, work_estimate, work_plan, SolveOptions};
 use morph_core::{Material, MorphError, Problem};
 use std::path::PathBuf;
 
@@ -65,9 +66,24 @@ fn the_estimate_bounds_the_exact_factor_and_the_extrapolation_errs_large() {
 }
 
 #[test]
-fn large_problems_are_refused_with_the_estimate() {
-    // 2 000 quads at 64 steps (the 313 s, 5.7 GB): refused before any work.
+fn a_problem_too_large_to_factor_solves_by_multigrid_in_time() {
+    // 2 000 quads at 64 steps (the 313 s, 5.7 GB with the direct factor): the
+    // factor would not fit, so the levels from 64 steps on take the time grid, which does.
     let p = grid(50, 40, 64);
+    assert!(work_estimate(&p, 64).unwrap().2 > MAX_FACTOR_BYTES);
+    assert_eq!(work_plan(&p, 64).unwrap(), Some(64));
+    let grid_bytes = time_grid_estimate(&p, 64).unwrap();
+    assert!(grid_bytes < MAX_FACTOR_BYTES / 4.0, "{grid_bytes:e}");
+    // 1 000 quads at 64 steps factor directly.
+    assert_eq!(work_plan(&grid(40, 25, 64), 64).unwrap(), None);
+}
+
+#[test]
+fn a_problem_too_large_for_either_is_refused_with_both_estimates() {
+    // 19 701 quads (20 000 nodes, the most a problem may have) at 128 steps: about 12 GiB
+    // even by multigrid in time.
+    let p = grid(199, 99, 128);
+    assert!(time_grid_estimate(&p, 128).unwrap() > MAX_FACTOR_BYTES);
     // Before any work: no iteration reports progress (a timed bound would drift with load).
     let mut reports = 0;
     let e = solve(&p, &SolveOptions::default(), &mut |_| {
@@ -76,13 +92,49 @@ fn large_problems_are_refused_with_the_estimate() {
     })
     .err()
     .unwrap();
-    assert!(matches!(&e, MorphError::WorkTooLarge(m) if m.contains("GiB")), "{e}");
+    assert!(matches!(&e, MorphError::WorkTooLarge(m) if m.contains("GiB") && m.contains("multigrid in time")), "{e}");
     assert_eq!(e.code(), "work-too-large");
     assert_eq!(reports, 0, "the solve started before it was refused");
     println!("{e}");
-    // 1 000 quads at 64 steps is accepted.
-    let (_, _, bytes) = work_estimate(&grid(40, 25, 64), 64).unwrap();
-    assert!(bytes < MAX_FACTOR_BYTES, "{bytes:e}");
+}
+
+/// The time grid's estimate, from one segment's pattern at 3 steps, against the same
+/// formula on the whole pattern at the final step count: equal, with two and three keys
+/// (a fixed key between runs of free frames) and a rest segment (equal keys: no unknowns).
+#[test]
+fn the_time_grid_estimate_counts_the_whole_pattern() {
+    let base = grid(6, 4, 16);
+    let shifted: Vec<f64> = base.keys[1].iter().map(|v| v + 0.5).collect();
+    let three = Problem::new(
+        base.mesh.quads.clone(),
+        vec![base.keys[0].clone(), base.keys[1].clone(), shifted],
+        Material::default(),
+        16,
+        vec![],
+    )
+    .unwrap();
+    let rest = Problem::new(
+        base.mesh.quads.clone(),
+        vec![base.keys[0].clone(), base.keys[0].clone(), base.keys[1].clone()],
+        Material::default(),
+        16,
+        vec![],
+    )
+    .unwrap();
+    for (name, p) in [("two keys", &base), ("three keys", &three), ("a rest segment", &rest)] {
+        for steps in [4, 16] {
+            let frames = (p.keys.len() - 1) * steps + 1;
+            let is_key: Vec<bool> = (0..frames)
+                .map(|f| f % steps == 0 || p.keys[f / steps] == p.keys[(f / steps + 1).min(p.keys.len() - 1)])
+                .collect();
+            let fm = FreeMap::new(p.mesh.n_nodes, 2, frames, &is_key, &fixed_coordinates(&p.mesh, &p.pins));
+            let pattern = HessianPattern::new(&p.mesh, frames, &fm);
+            let blocks = block_factor_entries(fm.per_frame, &pattern.col_ptr, &pattern.row_idx).unwrap();
+            let free = fm.n_free / fm.per_frame;
+            let whole = time_grid_bytes(fm.n_free, free, pattern.row_idx.len() as f64, blocks);
+            assert_eq!(time_grid_estimate(p, steps).unwrap(), whole, "{name} at {steps} steps");
+        }
+    }
 }
 
 #[test]

@@ -14,6 +14,12 @@
 //! the square of the free-frame ratio: measured on grids, the entries per free frame grow
 //! with the frame count (as frames^0.3–0.8) until they level off, so this errs large
 //! (`tests/budget.rs` has the table).
+//!
+//! Where the factor would not fit, the levels from the first one whose factor would not
+//! fit solve by multigrid in time, which stores a spatial factor per frame instead
+//! ([`time_grid_bytes`], [`crate::solve::work_plan`]); only a problem too large for that
+//! too is refused. 2 000 quads at 64 steps (a 100 × 20 bar, refused before): 24.8 s,
+//! 400 MB peak, converged (`docs/benchmarks.md`).
 
 use crate::energy::HessianPattern;
 use faer::sparse::linalg::cholesky::{factorize_symbolic_cholesky, CholeskySymbolicParams, SymmetricOrdering};
@@ -46,4 +52,15 @@ pub fn factor_entries(pattern: &HessianPattern) -> Option<usize> {
         ..Default::default()
     };
     factorize_symbolic_cholesky(sym, Side::Lower, SymmetricOrdering::Amd, params).ok().map(|s| s.len_val())
+}
+
+/// Bytes a level solving by multigrid in time needs, for a Hessian of `n` unknowns over
+/// `free_frames` frames with `values` stored entries and `block_entries` entries in one
+/// frame's spatial block factor: the values four times over (Newton's, the time grid's
+/// blocks, a damped copy, slack) with their row indices, a block factor per free frame
+/// and as many again for the coarser time levels, and a dozen work vectors. bar1000 at
+/// 64 steps (1.35e5 unknowns, 3.5e6 values, 7.5e4 block factor entries): 215 MB by this,
+/// 193 MB measured peak of the whole solve; swirl256: 52 MB against 50 MB.
+pub fn time_grid_bytes(n: usize, free_frames: usize, values: f64, block_entries: usize) -> f64 {
+    BYTES_PER_ENTRY * (4.0 * values + 2.0 * (free_frames * block_entries) as f64 + 12.0 * n as f64) + 4.0 * values
 }

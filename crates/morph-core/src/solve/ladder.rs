@@ -8,8 +8,8 @@ use super::objective::Objective;
 use super::ordering;
 use super::scale::{MorphScale, Units};
 use super::{
-    budget, continuation, gradient, lbfgs, newton, prolong, retime, Init, IterInfo, LevelReport, Method, SolveReport,
-    StopReason,
+    budget, continuation, gradient, lbfgs, newton, prolong, retime, timegrid, Init, IterInfo, LevelReport, Method,
+    SolveReport, StopReason,
 };
 use crate::baseline::arap::arap_path;
 use crate::clock::now_ms;
@@ -305,9 +305,15 @@ fn solve_in_units(
     let t0 = now_ms();
     let steps = opts.steps.unwrap_or(problem.steps);
     check_steps(problem.keys.len(), problem.mesh.n_nodes, steps)?;
-    if opts.method == Method::Newton {
-        check_work(problem, steps)?;
-    }
+    let planned;
+    let opts = match (opts.method == Method::Newton).then(|| work_plan(problem, steps)).transpose()?.flatten() {
+        Some(from) => {
+            planned =
+                SolveOptions { newton: NewtonSettings { time_grid_from_steps: from, ..opts.newton }, ..opts.clone() };
+            &planned
+        }
+        None => opts,
+    };
     let mesh = &problem.mesh;
     let plane = mesh.kind == ElementKind::Plane;
     let step = opts.energy.unwrap_or(problem.energy);
@@ -473,6 +479,9 @@ fn run_levels(
     let mut prolongation = prolong::Prolongation::new(below);
     for (li, &s) in levels.iter().enumerate() {
         let tl = now_ms();
+        if s >= newton_settings.time_grid_from_steps {
+            newton_settings.time_grid_flops_ratio = 0.0;
+        }
         if path.n_frames != frame_count(n_keys, s) {
             // Doubling: the extrapolated start where it is a valid path and not far above
             // the cubic midpoints' energy (it is often a little above, yet much nearer the
@@ -608,19 +617,65 @@ pub fn work_estimate(problem: &Problem, steps: usize) -> Result<(usize, f64, f64
     Ok(bytes(entries as f64 * ratio * ratio))
 }
 
-/// `WorkTooLarge` when Newton's factor at `steps` would exceed [`budget::MAX_FACTOR_BYTES`].
-fn check_work(problem: &Problem, steps: usize) -> Result<(), MorphError> {
+/// Check Newton's memory at `steps` before any work: `Ok(None)` when its direct factor
+/// fits in [`budget::MAX_FACTOR_BYTES`]; else `Ok(Some(s))`, the ladder level from which
+/// the levels must solve by multigrid in time (the first whose direct factor would not
+/// fit), when the time grid fits at `steps` ([`budget::time_grid_bytes`]); else
+/// `WorkTooLarge` with both estimates.
+pub fn work_plan(problem: &Problem, steps: usize) -> Result<Option<usize>, MorphError> {
     let (unknowns, entries, bytes) = work_estimate(problem, steps)?;
-    if bytes > budget::MAX_FACTOR_BYTES {
-        let gib = |b: f64| b / (1024.0 * 1024.0 * 1024.0);
-        return Err(MorphError::WorkTooLarge(format!(
-            "{unknowns} unknowns at {steps} steps per key segment: Newton's sparse factor would hold about \
-             {entries:.3e} entries ({:.1} GiB), the limit is {:.1} GiB; use fewer steps or a coarser mesh",
-            gib(bytes),
-            gib(budget::MAX_FACTOR_BYTES)
-        )));
+    if bytes <= budget::MAX_FACTOR_BYTES {
+        return Ok(None);
     }
-    Ok(())
+    let grid = time_grid_estimate(problem, steps);
+    let gib = |b: f64| b / (1024.0 * 1024.0 * 1024.0);
+    match grid {
+        Some(grid) if grid <= budget::MAX_FACTOR_BYTES => {
+            let mut from = steps;
+            for &s in ladder(steps).iter().rev().skip(1) {
+                if work_estimate(problem, s)?.2 <= budget::MAX_FACTOR_BYTES {
+                    break;
+                }
+                from = s;
+            }
+            Ok(Some(from))
+        }
+        _ => Err(MorphError::WorkTooLarge(format!(
+            "{unknowns} unknowns at {steps} steps per key segment: Newton's sparse factor would hold about \
+             {entries:.3e} entries ({:.1} GiB) and multigrid in time about {:.1} GiB, the limit is {:.1} GiB; \
+             use fewer steps or a coarser mesh",
+            gib(bytes),
+            gib(grid.unwrap_or(f64::INFINITY)),
+            gib(budget::MAX_FACTOR_BYTES)
+        ))),
+    }
+}
+
+/// [`budget::time_grid_bytes`] at `steps`, from the pattern of one segment at 3 steps
+/// (two free frames: the columns of one with its coupling to the next, and of one
+/// without), so that the estimate costs no more than a frame's analysis; `None` if that
+/// analysis fails.
+pub fn time_grid_estimate(problem: &Problem, steps: usize) -> Option<f64> {
+    let mesh = &problem.mesh;
+    let fixed = fixed_coordinates(mesh, &problem.pins);
+    let fm = FreeMap::new(mesh.n_nodes, mesh.node_dofs(), 4, &[true, false, false, true], &fixed);
+    let pattern = HessianPattern::new(mesh, 4, &fm);
+    let pf = fm.per_frame;
+    let (coupled, last) = (pattern.col_ptr[pf] as f64, (pattern.col_ptr[2 * pf] - pattern.col_ptr[pf]) as f64);
+    let blocks = timegrid::block_factor_entries(pf, &pattern.col_ptr, &pattern.row_idx)?;
+    // Free frames in runs between fixed ones: each run's last frame has no coupling.
+    let (mut free, mut values, mut run) = (0, 0.0, 0usize);
+    for fixed_frame in fixed_frames(&problem.keys, steps).into_iter().chain([true]) {
+        if fixed_frame {
+            if run > 0 {
+                values += (run - 1) as f64 * coupled + last;
+            }
+            run = 0;
+        } else {
+            (free, run) = (free + 1, run + 1);
+        }
+    }
+    Some(budget::time_grid_bytes(free * pf, free, values, blocks))
 }
 
 /// Why an optimiser stopped without a result when the caller did not cancel: U, ∇U or

@@ -4,7 +4,10 @@
 
 use serde::Serialize;
 
-pub use ladder::{baseline, ladder, resting_nodes, solve, work_estimate, Progress, Solution, SolveOptions};
+pub use ladder::{
+    baseline, ladder, resting_nodes, solve, time_grid_estimate, work_estimate, work_plan, Progress, Solution,
+    SolveOptions,
+};
 pub use scale::{MorphScale, Units};
 
 /// Which optimiser minimises the path energy.

@@ -593,6 +593,10 @@ pub struct NewtonSettings {
     /// the same iterations on every reference, scale and 3D case; the full μ instead of a
     /// tenth took more iterations on swirl16, swirl64 and the vase).
     pub first_damping: f64,
+    /// Levels with at least this many steps per key segment solve by multigrid in time
+    /// whatever their flops: the work budget sets it where the direct factor would not fit
+    /// (`usize::MAX`: none).
+    pub time_grid_from_steps: usize,
     /// Threads for the Hessian assembly ([`crate::energy::HessianPattern::assemble_on`]: two
     /// at most): 1 is single-threaded (the default, and the only choice without the crate's
     /// `threads` feature), 0 all cores. The factorisations and solves stay on one thread:
@@ -613,6 +617,7 @@ impl Default for NewtonSettings {
             kept_factor: false,
             time_major_only: false,
             first_damping: 0.0,
+            time_grid_from_steps: usize::MAX,
         }
     }
 }
