@@ -508,31 +508,10 @@ impl HessianPattern {
         grad.iter_mut().for_each(|g| *g = 0.0);
         values.iter_mut().for_each(|v| *v = 0.0);
         let n_frames = coords.len() / (mesh.node_dofs() * mesh.n_nodes);
-        if threads != 1 && n_frames >= 4 && (n_frames - 1) * mesh.quads.len() >= THREADED_ELEMENT_STEPS {
-            return self.assemble_halves(mesh, f, coords, fm, grad, values);
+        if threads == 1 || n_frames < 4 || (n_frames - 1) * mesh.quads.len() < THREADED_ELEMENT_STEPS {
+            let out = StepOut { grad, grad_base: 0, values, value_base: 0 };
+            return self.assemble_steps(mesh, f, coords, fm, 1..n_frames, out);
         }
-        self.assemble_steps(mesh, f, coords, fm, 1..n_frames, StepOut { grad, grad_base: 0, values, value_base: 0 })
-    }
-
-    /// Frames from `from` on: the first free index and the first value of their slots.
-    fn bases_from(&self, fm: &FreeMap, from: usize) -> (usize, usize) {
-        match fm.slot[from..].iter().flatten().next() {
-            Some(&s) => (s * fm.per_frame, self.col_ptr[s * fm.per_frame] as usize),
-            None => (fm.n_free, self.row_idx.len()),
-        }
-    }
-
-    /// [`HessianPattern::assemble_on`]'s split (`grad` and `values` zeroed).
-    fn assemble_halves(
-        &self,
-        mesh: &Mesh,
-        f: Functional,
-        coords: &[f64],
-        fm: &FreeMap,
-        grad: &mut [f64],
-        values: &mut [f64],
-    ) -> Option<f64> {
-        let n_frames = coords.len() / (mesh.node_dofs() * mesh.n_nodes);
         let k = n_frames / 2;
         // Steps 1..k write frames 0..k−1, steps k+2.. frames k+1..; steps k and k+1 last.
         let ((ga, va), (gb, vb)) = (self.bases_from(fm, k), self.bases_from(fm, k + 1));
@@ -555,6 +534,14 @@ impl HessianPattern {
         let middle =
             self.assemble_steps(mesh, f, coords, fm, k..k + 2, StepOut { grad, grad_base: 0, values, value_base: 0 })?;
         Some(e_a? + e_b? + middle)
+    }
+
+    /// Frames from `from` on: the first free index and the first value of their slots.
+    fn bases_from(&self, fm: &FreeMap, from: usize) -> (usize, usize) {
+        match fm.slot[from..].iter().flatten().next() {
+            Some(&s) => (s * fm.per_frame, self.col_ptr[s * fm.per_frame] as usize),
+            None => (fm.n_free, self.row_idx.len()),
+        }
     }
 
     /// Add steps `steps` (step i from frame i−1 to i) into `out` (not zeroed); their energy.

@@ -8,13 +8,18 @@
 use morph_core::solve::{solve, SolveOptions, StopReason};
 use morph_core::Problem;
 
+/// The 3D demo `name` with its keys in reverse order.
+fn reversed(name: &str) -> Problem {
+    let path = format!("{}/../../web/demos/3d/{name}.json", env!("CARGO_MANIFEST_DIR"));
+    let mut p = Problem::from_json(&std::fs::read_to_string(path).unwrap()).unwrap();
+    p.keys.reverse();
+    p
+}
+
 #[test]
 #[ignore = "about 30 s; run with --ignored"]
 fn the_reversed_heads_converge() {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../web/demos/3d/heads.json");
-    let mut p = Problem::from_json(&std::fs::read_to_string(path).unwrap()).unwrap();
-    p.keys.reverse();
-    let s = solve(&p, &SolveOptions::default(), &mut |_| true).unwrap();
+    let s = solve(&reversed("heads"), &SolveOptions::default(), &mut |_| true).unwrap();
     let last = s.report.levels.last().unwrap();
     // With μ's floor at MU_MIN throughout, the 64-step level stopped at the 200-iteration
     // limit (StopReason::MaxIterations); CRAWL_MU_MIN lets it converge in 106.
@@ -30,10 +35,7 @@ fn the_reversed_heads_converge() {
 #[test]
 #[ignore = "about 40 s; run with --ignored"]
 fn a_linear_crawl_does_not_stop_early() {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../web/demos/3d/vase.json");
-    let mut p = Problem::from_json(&std::fs::read_to_string(path).unwrap()).unwrap();
-    p.keys.reverse();
-    let s = solve(&p, &SolveOptions::default(), &mut |_| true).unwrap();
+    let s = solve(&reversed("vase"), &SolveOptions::default(), &mut |_| true).unwrap();
     let last = s.report.levels.last().unwrap();
     assert_eq!((last.steps, last.stop), (64, StopReason::Converged), "{last:?}");
     assert!(last.gradient_norm < 1e-7, "{last:?}");

@@ -241,7 +241,7 @@ impl<'p> Factor<'p> {
         if self.l_values.is_empty() {
             self.l_values = vec![0.0; self.symbolic.len_val()];
         }
-        let ok = factorize(&self.symbolic, self.pattern, values, &mut self.l_values, Par::Seq, &mut self.mem);
+        let ok = factorize(&self.symbolic, self.pattern, values, &mut self.l_values, &mut self.mem);
         self.valid = if ok { Precision::Double } else { Precision::None };
         if ok {
             self.apply(rhs);
@@ -265,7 +265,7 @@ impl<'p> Factor<'p> {
                 self.a_single[d] = (values[d] + shift) as f32;
             }
         }
-        let ok = factorize(&self.symbolic, self.pattern, &self.a_single, &mut self.l_single, Par::Seq, &mut self.mem);
+        let ok = factorize(&self.symbolic, self.pattern, &self.a_single, &mut self.l_single, &mut self.mem);
         self.valid = if ok { Precision::Single } else { Precision::None };
         ok
     }
@@ -277,12 +277,19 @@ fn factorize<T: faer::traits::ComplexField>(
     pattern: SymbolicSparseColMatRef<'_, u32>,
     values: &[T],
     l: &mut [T],
-    par: Par,
     mem: &mut MemBuffer,
 ) -> bool {
     let mat = SparseColMatRef::new(pattern, values);
     symbolic
-        .factorize_numeric_llt(l, mat, Side::Lower, Default::default(), par, MemStack::new(mem), Default::default())
+        .factorize_numeric_llt(
+            l,
+            mat,
+            Side::Lower,
+            Default::default(),
+            Par::Seq,
+            MemStack::new(mem),
+            Default::default(),
+        )
         .is_ok()
 }
 
