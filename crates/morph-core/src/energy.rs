@@ -14,6 +14,7 @@
 
 use crate::element::{area_of, step_energy_derivatives_of, step_energy_gradient_of, step_energy_of, ElementKind};
 use crate::mesh::Mesh;
+use crate::parallel::both;
 use serde::{Deserialize, Serialize};
 
 /// Largest element coordinate count (the shell's 24) for stack buffers.
@@ -345,22 +346,6 @@ impl ScatterTable {
 /// 16 steps on) the vase solved in 1.10–1.18 s against 1.21–1.37 s on one thread, the
 /// heads in 0.81–0.92 s against 0.93–0.96 s; bar-arch (896 at 64 steps) was unchanged.
 pub const THREADED_ELEMENT_STEPS: usize = 500;
-
-/// (a(), b()): b on a thread of its own in a build with the `threads` feature.
-#[cfg(feature = "threads")]
-fn both<A: Send, B: Send>(a: impl FnOnce() -> A + Send, b: impl FnOnce() -> B + Send) -> (A, B) {
-    std::thread::scope(|scope| {
-        let b = scope.spawn(b);
-        let a = a();
-        (a, b.join().expect("an assembly thread panicked"))
-    })
-}
-
-/// (a(), b()), one after the other: a build without threads (the wasm core).
-#[cfg(not(feature = "threads"))]
-fn both<A, B>(a: impl FnOnce() -> A, b: impl FnOnce() -> B) -> (A, B) {
-    (a(), b())
-}
 
 /// Where [`HessianPattern::assemble_steps`] adds: `grad` and `values` start at free index
 /// `grad_base` and value `value_base` of the whole.

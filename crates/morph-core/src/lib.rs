@@ -40,6 +40,7 @@ pub mod material;
 pub mod mesh;
 pub mod metrics;
 pub mod output;
+pub mod parallel;
 pub mod path;
 pub mod problem;
 pub mod quad;

@@ -131,3 +131,15 @@ fn single_precision_factors_meet_reference() {
         ..Default::default()
     });
 }
+
+/// Every level of every reference case with each direct factor split at its middle frame
+/// (`solve::split`; forced: these meshes are below its threshold, and without the
+/// `threads` feature the halves run one after the other) meets the reference energies.
+/// gymnast-abc's three keys break the chain: it is never split, and solves as before.
+#[test]
+fn split_factors_meet_reference() {
+    let split = NewtonSettings { threads: 2, split_flops: 0.0, ..Default::default() };
+    for name in ["bar-arch", "bar-rot90", "gymnast-ab", "gymnast-abc"] {
+        check_with(name, &SolveOptions { newton: split, ..Default::default() });
+    }
+}

@@ -143,6 +143,7 @@ pub mod ordering;
 pub mod prolong;
 pub mod retime;
 pub mod scale;
+pub mod split;
 pub mod timegrid;
 
 /// What an optimiser reports after each iteration (for progress and cancellation).

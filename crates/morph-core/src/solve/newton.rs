@@ -42,6 +42,7 @@
 use super::cg;
 use super::objective::{backtrack, dot, norm, Assembled, Objective};
 use super::ordering;
+use super::split::Split;
 use super::timegrid::{self, TimeGrid};
 use super::{IterInfo, LevelOutcome, StopReason};
 use crate::energy::HessianPattern;
@@ -73,7 +74,18 @@ struct Factor<'p> {
     /// Whether that factorisation was of H itself (μ = 0): only such a factor preconditions
     /// CG steps before a factorisation is tried, and only such a factor is kept.
     undamped: bool,
+    /// The split factorisation over two threads, which then replaces faer's factor
+    /// ([`super::split`], [`SPLIT_FLOPS`]).
+    split: Option<Box<Split>>,
 }
+
+/// Levels whose factorisation needs at least this many multiply-adds factor by [`super::split`]
+/// on two threads when the solve has them ([`NewtonSettings::threads`]), if the split's
+/// larger half needs at most [`SPLIT_SHARE`] of them.
+pub const SPLIT_FLOPS: f64 = 2.0e8;
+
+/// The largest share of the whole factor's multiply-adds the split's larger half may need.
+pub const SPLIT_SHARE: f64 = 0.75;
 
 /// Which factor of a [`Factor`] is valid.
 #[derive(Clone, Copy, PartialEq, Eq)]
@@ -162,7 +174,11 @@ fn analysis(pattern: &HessianPattern, per_frame: usize, time_major_only: bool) -
 /// A factor whose analysis is the kept one leaves its values there when it is dropped.
 impl Drop for Factor<'_> {
     fn drop(&mut self) {
-        if self.valid == Precision::None || !self.undamped || self.symbolic.len_val() > KEPT_FACTOR_MAX_ENTRIES {
+        if self.split.is_some()
+            || self.valid == Precision::None
+            || !self.undamped
+            || self.symbolic.len_val() > KEPT_FACTOR_MAX_ENTRIES
+        {
             return;
         }
         LAST_ANALYSIS.with(|c| {
@@ -178,16 +194,21 @@ impl Drop for Factor<'_> {
 }
 
 impl<'p> Factor<'p> {
-    fn new(pattern: &'p HessianPattern, symbolic: Rc<SymbolicCholesky<u32>>) -> Option<Self> {
+    fn new(pattern: &'p HessianPattern, symbolic: Rc<SymbolicCholesky<u32>>, split: Option<Split>) -> Option<Self> {
         let par = Par::Seq;
         let n = pattern.n;
         let sym = SymbolicSparseColMatRef::new_checked(n, n, &pattern.col_ptr, None, &pattern.row_idx);
-        let req = StackReq::any_of(&[
-            symbolic.factorize_numeric_llt_scratch::<f64>(par, Default::default()),
-            symbolic.solve_in_place_scratch::<f64>(1, par),
-            symbolic.factorize_numeric_llt_scratch::<f32>(par, Default::default()),
-            symbolic.solve_in_place_scratch::<f32>(1, par),
-        ]);
+        // A split factor has its own scratch.
+        let req = if split.is_some() {
+            StackReq::EMPTY
+        } else {
+            StackReq::any_of(&[
+                symbolic.factorize_numeric_llt_scratch::<f64>(par, Default::default()),
+                symbolic.solve_in_place_scratch::<f64>(1, par),
+                symbolic.factorize_numeric_llt_scratch::<f32>(par, Default::default()),
+                symbolic.solve_in_place_scratch::<f32>(1, par),
+            ])
+        };
         let mem = MemBuffer::try_new(req).ok()?;
         Some(Factor {
             pattern: sym,
@@ -199,17 +220,26 @@ impl<'p> Factor<'p> {
             mem,
             valid: Precision::None,
             undamped: false,
+            split: split.map(Box::new),
         })
     }
 
-    /// Take a kept factor (of an earlier solve with this analysis) as the last one.
+    /// Take a kept factor (of an earlier solve with this analysis) as the last one (not
+    /// into a split factor, which keeps none).
     fn adopt(&mut self, kept: KeptFactor) {
+        if self.split.is_some() {
+            return;
+        }
         (self.valid, self.l_values, self.l_single) = (kept.valid, kept.l_values, kept.l_single);
         self.undamped = true;
     }
 
     /// Solve with the last successful factorisation in place (M⁻¹·rhs, a preconditioner).
     fn apply(&mut self, rhs: &mut [f64]) {
+        if let Some(split) = &mut self.split {
+            split.apply(rhs, self.valid == Precision::Single);
+            return;
+        }
         let n = rhs.len();
         match self.valid {
             Precision::Double => LltRef::new(&self.symbolic, &self.l_values).solve_in_place_with_conj(
@@ -238,10 +268,14 @@ impl<'p> Factor<'p> {
     /// Factor the matrix with lower-triangle `values` and solve for `rhs` in place;
     /// false if it is not numerically positive definite.
     fn solve(&mut self, values: &[f64], rhs: &mut [f64]) -> bool {
-        if self.l_values.is_empty() {
-            self.l_values = vec![0.0; self.symbolic.len_val()];
-        }
-        let ok = factorize(&self.symbolic, self.pattern, values, &mut self.l_values, &mut self.mem);
+        let ok = if let Some(split) = &mut self.split {
+            split.factor(values, 0.0, false)
+        } else {
+            if self.l_values.is_empty() {
+                self.l_values = vec![0.0; self.symbolic.len_val()];
+            }
+            factorize(&self.symbolic, self.pattern, values, &mut self.l_values, &mut self.mem)
+        };
         self.valid = if ok { Precision::Double } else { Precision::None };
         if ok {
             self.apply(rhs);
@@ -254,6 +288,11 @@ impl<'p> Factor<'p> {
     /// SIMD lanes of [`Factor::solve`]), for use through [`Factor::apply`] as a
     /// preconditioner; false if it is not positive definite in single precision.
     fn factor_single(&mut self, values: &[f64], shift: f64) -> bool {
+        if let Some(split) = &mut self.split {
+            let ok = split.factor(values, shift, true);
+            self.valid = if ok { Precision::Single } else { Precision::None };
+            return ok;
+        }
         if self.l_single.is_empty() {
             self.l_single = vec![0.0; self.symbolic.len_val()];
         }
@@ -563,6 +602,8 @@ pub struct NewtonStats {
     pub cg_iterations: usize,
     /// Whether the level solved its steps by multigrid in time (else the direct factor).
     pub time_grid: bool,
+    /// Whether its direct factor was the split one on two threads ([`super::split`]).
+    pub split: bool,
     /// The space-time analysis's ordering ([`ordering::Analysis::chosen`]), if analysed.
     pub ordering: Option<&'static str>,
     /// The damping μ (relative to the mean Hessian diagonal) of the first accepted step.
@@ -604,12 +645,17 @@ pub struct NewtonSettings {
     /// whatever their flops: the work budget sets it where the direct factor would not fit
     /// (`usize::MAX`: none).
     pub time_grid_from_steps: usize,
-    /// Threads for the Hessian assembly ([`crate::energy::HessianPattern::assemble_on`]: two
-    /// at most): 1 is single-threaded (the default, and the only choice without the crate's
-    /// `threads` feature), 0 all cores. The factorisations and solves stay on one thread:
+    /// Threads for the Hessian assembly ([`crate::energy::HessianPattern::assemble_on`]) and
+    /// the direct factor ([`super::split`]), two at most: 1 is single-threaded (the
+    /// default, and the only choice without the crate's `threads` feature), 0 all cores.
     /// faer's own parallelism (`Par::rayon`) was slower on every case measured (the vase
-    /// 1.45–1.62 s → 1.97–2.19 s; swirl64 385–479 ms → 1 063–1 089 ms).
+    /// 1.45–1.62 s → 1.97–2.19 s; swirl64 385–479 ms → 1 063–1 089 ms), so faer's
+    /// factorisations and solves each run on one thread.
     pub threads: usize,
+    /// Levels whose factorisation needs at least this many multiply-adds factor by
+    /// [`super::split`] when `threads` is not 1 ([`SPLIT_FLOPS`]; ∞: none). Without the crate's
+    /// `threads` feature the split's halves run one after the other, as its tests do.
+    pub split_flops: f64,
 }
 
 impl Default for NewtonSettings {
@@ -619,6 +665,7 @@ impl Default for NewtonSettings {
             rtol: 1e-13,
             atol: 1e-300,
             threads: 1,
+            split_flops: SPLIT_FLOPS,
             time_grid_flops_ratio: TIME_GRID_FLOPS_RATIO,
             single_precision_flops: SINGLE_PRECISION_FLOPS,
             kept_factor: false,
@@ -671,7 +718,13 @@ pub fn minimize(
                 // The space-time analysis is not needed further: it is dropped here.
                 Some(tg) => (Inner::TimeGrid(Box::new(tg)), false),
                 None => {
-                    let mut factor = Factor::new(pattern, symbolic)?;
+                    let split = (s.threads != 1 && flops >= s.split_flops)
+                        .then(|| Split::new(pattern, pf, chosen == "dissection"))
+                        .flatten()
+                        .filter(|(_, half)| *half <= SPLIT_SHARE * flops)
+                        .map(|(split, _)| split);
+                    stats.split = split.is_some();
+                    let mut factor = Factor::new(pattern, symbolic, split)?;
                     if let Some(kept) = kept.filter(|_| s.kept_factor) {
                         factor.adopt(kept);
                     }

@@ -104,6 +104,16 @@ impl SpaceTime {
     /// pseudo-peripheral vertex): eliminating a frame then reaches into the next frame
     /// only a band at a time, so each column holds about one frame plus a band.
     pub fn time_major(&self) -> Vec<u32> {
+        let frame = self.frame_order();
+        let n_slots: usize = self.chains.iter().map(|c| c.1).sum();
+        let mut out = Vec::with_capacity(n_slots * self.per_frame);
+        self.emit(&frame, 0, n_slots, &mut out);
+        out
+    }
+
+    /// The groups of one frame in a Cuthill–McKee order (each component's BFS from a
+    /// pseudo-peripheral vertex).
+    fn frame_order(&self) -> Vec<u32> {
         let mut work = Work::new(self.dofs.len());
         let all: Vec<u32> = (0..self.dofs.len() as u32).collect();
         let mut frame = Vec::with_capacity(self.dofs.len());
@@ -114,10 +124,41 @@ impl SpaceTime {
             work.bfs(&self.adj, root, m, &mut order);
             frame.extend_from_slice(&order);
         }
-        let n_slots: usize = self.chains.iter().map(|c| c.1).sum();
-        let mut out = Vec::with_capacity(n_slots * self.per_frame);
-        self.emit(&frame, 0, n_slots, &mut out);
-        out
+        frame
+    }
+
+    /// The orders of the split factorisation ([`super::split`]): the chain's middle slot
+    /// m and, for the slots before it and those after it, that half's own order (by
+    /// [`SpaceTime::nested_dissection`]'s cuts with `dissection`, else frame after frame,
+    /// the later half from its last frame back to m + 1 so that its band, too, ends at m)
+    /// followed by slot m's coordinates in their natural order. `None` unless the pattern
+    /// is one chain of at least three slots.
+    pub fn split_orders(&self, dissection: bool) -> Option<(usize, [Vec<u32>; 2])> {
+        let &[(0, len)] = self.chains.as_slice() else { return None };
+        if len < 3 {
+            return None;
+        }
+        let m = len / 2;
+        let frame = self.frame_order();
+        let mut work = Work::new(self.dofs.len());
+        let all: Vec<u32> = (0..self.dofs.len() as u32).collect();
+        let mut half = |t0: usize, t1: usize, backwards: bool| {
+            let mut out = Vec::with_capacity((t1 - t0 + 1) * self.per_frame);
+            if dissection {
+                self.dissect(&mut work, all.clone(), t0, t1, 1.0, &mut out);
+            } else if backwards {
+                for t in (t0..t1).rev() {
+                    self.emit(&frame, t, t + 1, &mut out);
+                }
+            } else {
+                self.emit(&frame, t0, t1, &mut out);
+            }
+            out.extend((m * self.per_frame..(m + 1) * self.per_frame).map(|i| i as u32));
+            out
+        };
+        let early = half(0, m, false);
+        let late = half(m + 1, len, true);
+        Some((m, [early, late]))
     }
 
     /// Nested dissection of mesh × time; a time separator (one frame of the box) counts
