@@ -1,4 +1,5 @@
-//! Exact-Hessian Newton with Levenberg-style damping and a backtracking line search.
+//! Exact-Hessian Newton with Levenberg-style damping and a backtracking line search
+//! (which extends a damped step that did what its model said: [`EXTRA_AGREE`]).
 //!
 //! Each iteration assembles the block-tridiagonal sparse Hessian (lower triangle, pattern
 //! fixed per level) and factors H + μI by sparse Cholesky (faer, space-time or AMD ordering, symbolic
@@ -557,6 +558,21 @@ fn shortcut_below(rtol: f64, e: f64) -> f64 {
 /// but for the reversed heads' crawl (106 → 112, with the tighter CG switch above).
 const SUPERLINEAR: f64 = 1e-1;
 
+/// A damped step (μ > 0) taken at full length whose decrease of U is at least this
+/// fraction of its decrement −gᵀp is tried again at twice, four times, … its length (up to
+/// 2^[`EXTRA_MAX`]) while U keeps falling. Such agreement means the damping, not the model,
+/// limits the step: on a saddle's slope, where H is indefinite and μ settles just above
+/// what makes H + μI positive definite, the damped steps crawled at a near-constant length
+/// (the vase's 2-step level: 30 iterations each lowering U by 1e-4 relative, each with one
+/// failed factorisation at μ/10). Measured over the ladder (iterations, same energies to
+/// 12 digits or more): vase 88 → 59, vase ν = 0.45 218 → 164, the reversed vase 351 → 307
+/// and heads 136 → 124, bar224 48 → 45, bar-arch 34 → 33, bar-arch ν = 0.45 36 → 40; the
+/// others unchanged. A fraction of 0.5 or 0.9, or at most four doublings, did less.
+const EXTRA_AGREE: f64 = 0.75;
+
+/// The most doublings of an extrapolated step ([`EXTRA_AGREE`]).
+const EXTRA_MAX: usize = 8;
+
 /// Smallest non-zero damping, relative to the mean Hessian diagonal.
 pub const MU_MIN: f64 = 1e-6;
 
@@ -740,6 +756,7 @@ pub fn minimize(
     let mut shifted = Vec::new();
     let mut p = vec![0.0; n];
     let mut x_new = vec![0.0; n];
+    let mut x_try = vec![0.0; n];
     let mut mu_reg = 0.0f64;
     // Where μ goes from 0 until a step is accepted (then from MU_MIN).
     let mut jump = Some(s.first_damping);
@@ -884,7 +901,25 @@ pub fn minimize(
             }
             let previous = std::mem::replace(&mut last_decrement, decrement);
             match backtrack(obj, &x, e, &p, slope, 1.0, &mut x_new) {
-                Some((alpha, e_new)) => {
+                Some((alpha, mut e_new)) => {
+                    // A damped full step that did what its model said: try it longer.
+                    if alpha == 1.0 && mu_reg > 0.0 && e - e_new >= EXTRA_AGREE * decrement {
+                        let mut a = 1.0;
+                        for _ in 0..EXTRA_MAX {
+                            let b = 2.0 * a;
+                            for i in 0..n {
+                                x_try[i] = x[i] + b * p[i];
+                            }
+                            match obj.energy(&x_try) {
+                                Some(en) if en < e_new => {
+                                    e_new = en;
+                                    a = b;
+                                    std::mem::swap(&mut x_try, &mut x_new);
+                                }
+                                _ => break,
+                            }
+                        }
+                    }
                     std::mem::swap(&mut x, &mut x_new);
                     // An undamped full step from a decrement below 0.1·√rtol·U lands, with
                     // Newton's quadratic convergence, at a decrement of order rtol·U or
