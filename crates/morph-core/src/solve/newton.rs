@@ -568,10 +568,10 @@ const SUPERLINEAR: f64 = 1e-1;
 /// 12 digits or more): vase 88 → 59, vase ν = 0.45 218 → 164, the reversed vase 351 → 307
 /// and heads 136 → 124, bar224 48 → 45, bar-arch 34 → 33, bar-arch ν = 0.45 36 → 40; the
 /// others unchanged. A fraction of 0.5 or 0.9, or at most four doublings, did less.
-const EXTRA_AGREE: f64 = 0.75;
+pub const EXTRA_AGREE: f64 = 0.75;
 
 /// The most doublings of an extrapolated step ([`EXTRA_AGREE`]).
-const EXTRA_MAX: usize = 8;
+pub const EXTRA_MAX: usize = 8;
 
 /// Smallest non-zero damping, relative to the mean Hessian diagonal.
 pub const MU_MIN: f64 = 1e-6;
