@@ -474,6 +474,12 @@ fn run_levels(
     // A warm start (an editor drag) depends on the solve before it anyway: it may start
     // from that solve's last factor too.
     newton_settings.kept_factor |= opts.start.is_some();
+    // Its steps are mostly CG preconditioned by an earlier path's factor, which single
+    // precision serves as well at half the memory traffic.
+    if opts.start.is_some() {
+        newton_settings.single_precision_flops =
+            newton_settings.single_precision_flops.min(newton::WARM_SINGLE_PRECISION_FLOPS);
+    }
     // The optimum one level below, for the extrapolated start (the keys below 2 steps).
     let below = levels[0].is_multiple_of(2).then(|| linear_path(&problem.keys, levels[0] / 2, mesh.node_dofs()));
     let mut prolongation = prolong::Prolongation::new(below);

@@ -467,6 +467,12 @@ fn newton_cg(
 /// −10 %, vase −15 %, heads −28 %, swirl64 −18 %, the iterations unchanged.
 pub const SINGLE_PRECISION_FLOPS: f64 = 3.0e7;
 
+/// [`SINGLE_PRECISION_FLOPS`] for a warm-started solve (an editor drag): every level
+/// factors in single precision, since its steps are mostly CG preconditioned by an earlier
+/// path's factor anyway. The gymnast's drag (16 steps, 1.7e7 flops) in wasm: 11–15 % less
+/// time, the same CG iterations ±1 (`scripts/bench-wasm.mjs`); the bar's the same.
+pub const WARM_SINGLE_PRECISION_FLOPS: f64 = 0.0;
+
 /// CG iterations a step preconditioned by its own single-precision factor may take before
 /// the level falls back to double-precision factors (the single factor then is too far
 /// from H: an ill-conditioned Hessian).
