@@ -6,11 +6,11 @@
 
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::sparse::linalg::cholesky::{LltRef, SymbolicCholesky};
-use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
-use faer::{Conj, MatMut, Par, Side};
+use faer::sparse::SymbolicSparseColMatRef;
+use faer::{Conj, MatMut, Par};
 use morph_core::energy::{FreeMap, HessianPattern};
 use morph_core::path::{fixed_coordinates, frame_count};
-use morph_core::solve::ordering::{analyse, cholesky_flops, flop_weighted_supernode_width};
+use morph_core::solve::ordering::{analyse, cholesky_flops, factorize, flop_weighted_supernode_width};
 use morph_core::Problem;
 use std::time::Instant;
 
@@ -31,17 +31,7 @@ fn run<T: faer::traits::ComplexField + Copy + From<f32>>(
     let mut fms = vec![];
     for _ in 0..3 {
         let t = Instant::now();
-        symbolic
-            .factorize_numeric_llt(
-                &mut l,
-                SparseColMatRef::new(sym, values),
-                Side::Lower,
-                Default::default(),
-                Par::Seq,
-                MemStack::new(&mut mem),
-                Default::default(),
-            )
-            .unwrap();
+        assert!(factorize(symbolic, sym, values, &mut l, &mut mem), "not positive definite");
         fms.push(t.elapsed().as_secs_f64() * 1e3);
     }
     let mut rhs = vec![T::from(1.0f32); n];

@@ -4,17 +4,17 @@
 //! 3, on a diagonally dominant matrix with the Hessian's pattern), at a given step count:
 //! `cargo run --release --example orderings -- PROBLEM.json… [--steps N]`.
 
-use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
+use faer::dyn_stack::{MemBuffer, StackReq};
 use faer::perm::PermRef;
 use faer::sparse::linalg::cholesky::{
     factorize_symbolic_cholesky, CholeskySymbolicParams, SymbolicCholesky, SymmetricOrdering,
 };
 use faer::sparse::linalg::SupernodalThreshold;
-use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
+use faer::sparse::SymbolicSparseColMatRef;
 use faer::{Par, Side};
 use morph_core::energy::{FreeMap, HessianPattern};
 use morph_core::path::{fixed_coordinates, frame_count};
-use morph_core::solve::ordering::{analyse, cholesky_flops, SpaceTime};
+use morph_core::solve::ordering::{analyse, cholesky_flops, factorize, SpaceTime};
 use morph_core::Problem;
 use std::time::Instant;
 
@@ -26,17 +26,7 @@ fn factor_ms(symbolic: &SymbolicCholesky<u32>, pattern: SymbolicSparseColMatRef<
     let mut times: Vec<f64> = (0..3)
         .map(|_| {
             let t = Instant::now();
-            symbolic
-                .factorize_numeric_llt(
-                    &mut l,
-                    SparseColMatRef::new(pattern, values),
-                    Side::Lower,
-                    Default::default(),
-                    Par::Seq,
-                    MemStack::new(&mut mem),
-                    Default::default(),
-                )
-                .unwrap();
+            assert!(factorize(symbolic, pattern, values, &mut l, &mut mem), "not positive definite");
             t.elapsed().as_secs_f64() * 1e3
         })
         .collect();

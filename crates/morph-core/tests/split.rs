@@ -7,14 +7,14 @@
 mod common;
 use common::load_case;
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
-use faer::sparse::linalg::cholesky::{LltRef, SymbolicCholesky};
-use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
-use faer::{Conj, MatMut, Par, Side};
+use faer::sparse::linalg::cholesky::LltRef;
+use faer::sparse::SymbolicSparseColMatRef;
+use faer::{Conj, MatMut, Par};
 use morph_core::energy::{FreeMap, Functional, HessianPattern, StepEnergy};
 use morph_core::path::{fixed_coordinates, frame_count, linear_path};
 use morph_core::solve::newton::{minimize, NewtonSettings, NewtonStats};
 use morph_core::solve::objective::Objective;
-use morph_core::solve::ordering::analyse;
+use morph_core::solve::ordering::{analyse, factorize};
 use morph_core::solve::split::Split;
 use morph_core::solve::StopReason;
 use morph_core::Problem;
@@ -52,19 +52,6 @@ fn spd_values(pat: &HessianPattern) -> Vec<f64> {
     values
 }
 
-/// faer's numeric LLᵀ of the lower-triangle `values` into `l`; false if not positive definite.
-fn faer_factor(
-    symbolic: &SymbolicCholesky<u32>,
-    sym: SymbolicSparseColMatRef<'_, u32>,
-    values: &[f64],
-    l: &mut [f64],
-    mem: &mut MemBuffer,
-) -> bool {
-    let mat = SparseColMatRef::new(sym, values);
-    let stack = MemStack::new(mem);
-    symbolic.factorize_numeric_llt(l, mat, Side::Lower, Default::default(), Par::Seq, stack, Default::default()).is_ok()
-}
-
 /// faer's solve of the whole matrix (its own analysis of the pattern).
 fn faer_solve(pat: &HessianPattern, per_frame: usize, values: &[f64], rhs: &[f64]) -> Vec<f64> {
     let n = pat.n;
@@ -75,7 +62,7 @@ fn faer_solve(pat: &HessianPattern, per_frame: usize, values: &[f64], rhs: &[f64
         a.symbolic.solve_in_place_scratch::<f64>(1, Par::Seq),
     ));
     let mut l = vec![0.0; a.symbolic.len_val()];
-    assert!(faer_factor(&a.symbolic, sym, values, &mut l, &mut mem));
+    assert!(factorize(&a.symbolic, sym, values, &mut l, &mut mem));
     let mut x = rhs.to_vec();
     LltRef::new(&a.symbolic, &l).solve_in_place_with_conj(
         Conj::No,
@@ -176,7 +163,7 @@ fn an_indefinite_matrix_is_found_in_either_half_and_at_the_cut() {
         }
         v
     };
-    let mut whole_is_definite = |v: &[f64]| faer_factor(&a.symbolic, sym, v, &mut l, &mut mem);
+    let mut whole_is_definite = |v: &[f64]| factorize(&a.symbolic, sym, v, &mut l, &mut mem);
     let (mut lo, mut hi) = (0.0, 1.0);
     assert!(whole_is_definite(&scaled(hi)) && !whole_is_definite(&scaled(lo)));
     for _ in 0..40 {

@@ -49,8 +49,8 @@ use super::{IterInfo, LevelOutcome, StopReason};
 use crate::energy::HessianPattern;
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::sparse::linalg::cholesky::{LltRef, SymbolicCholesky};
-use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
-use faer::{Conj, MatMut, Par, Side};
+use faer::sparse::SymbolicSparseColMatRef;
+use faer::{Conj, MatMut, Par};
 use std::cell::RefCell;
 use std::rc::Rc;
 
@@ -275,7 +275,7 @@ impl<'p> Factor<'p> {
             if self.l_values.is_empty() {
                 self.l_values = vec![0.0; self.symbolic.len_val()];
             }
-            factorize(&self.symbolic, self.pattern, values, &mut self.l_values, &mut self.mem)
+            ordering::factorize(&self.symbolic, self.pattern, values, &mut self.l_values, &mut self.mem)
         };
         self.valid = if ok { Precision::Double } else { Precision::None };
         if ok {
@@ -305,32 +305,10 @@ impl<'p> Factor<'p> {
                 self.a_single[d] = (values[d] + shift) as f32;
             }
         }
-        let ok = factorize(&self.symbolic, self.pattern, &self.a_single, &mut self.l_single, &mut self.mem);
+        let ok = ordering::factorize(&self.symbolic, self.pattern, &self.a_single, &mut self.l_single, &mut self.mem);
         self.valid = if ok { Precision::Single } else { Precision::None };
         ok
     }
-}
-
-/// faer's numeric LLᵀ of the lower-triangle `values` into `l`; false if not positive definite.
-fn factorize<T: faer::traits::ComplexField>(
-    symbolic: &SymbolicCholesky<u32>,
-    pattern: SymbolicSparseColMatRef<'_, u32>,
-    values: &[T],
-    l: &mut [T],
-    mem: &mut MemBuffer,
-) -> bool {
-    let mat = SparseColMatRef::new(pattern, values);
-    symbolic
-        .factorize_numeric_llt(
-            l,
-            mat,
-            Side::Lower,
-            Default::default(),
-            Par::Seq,
-            MemStack::new(mem),
-            Default::default(),
-        )
-        .is_ok()
 }
 
 /// Relative residual (in the preconditioner's norm) at which a conjugate-gradient Newton

@@ -10,13 +10,14 @@
 //! so the factorisation analyses several and keeps the one with the fewest flops
 //! ([`cholesky_flops`]).
 
+use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::perm::PermRef;
 use faer::sparse::linalg::cholesky::{
     factorize_symbolic_cholesky, CholeskySymbolicParams, SymbolicCholesky, SymbolicCholeskyRaw, SymmetricOrdering,
 };
 use faer::sparse::linalg::SupernodalThreshold;
-use faer::sparse::SymbolicSparseColMatRef;
-use faer::Side;
+use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
+use faer::{Par, Side};
 use std::collections::HashMap;
 
 /// Boxes with at most this many unknowns are not dissected further.
@@ -358,6 +359,20 @@ impl Work {
         }
         Some((a, s, b))
     }
+}
+
+/// faer's numeric LLᵀ, on one thread, of the lower-triangle `values` (on `pattern`) into
+/// `l` under `symbolic`'s analysis; false if not positive definite.
+pub fn factorize<T: faer::traits::ComplexField>(
+    symbolic: &SymbolicCholesky<u32>,
+    pattern: SymbolicSparseColMatRef<'_, u32>,
+    values: &[T],
+    l: &mut [T],
+    mem: &mut MemBuffer,
+) -> bool {
+    let mat = SparseColMatRef::new(pattern, values);
+    let stack = MemStack::new(mem);
+    symbolic.factorize_numeric_llt(l, mat, Side::Lower, Default::default(), Par::Seq, stack, Default::default()).is_ok()
 }
 
 /// Multiply-adds of the numeric factorisation a symbolic analysis implies: Σ over the

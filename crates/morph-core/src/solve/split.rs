@@ -21,7 +21,7 @@
 //! branches below frame s cost in one pass, so the factorisations and the solves take
 //! about half the time on two cores.
 
-use super::ordering::{cholesky_flops, SpaceTime};
+use super::ordering::{cholesky_flops, factorize, SpaceTime};
 use crate::energy::HessianPattern;
 use crate::parallel::both;
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
@@ -34,7 +34,7 @@ use faer::sparse::linalg::cholesky::{
     factorize_symbolic_cholesky, CholeskySymbolicParams, SymbolicCholesky, SymbolicCholeskyRaw, SymmetricOrdering,
 };
 use faer::sparse::linalg::SupernodalThreshold;
-use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
+use faer::sparse::SymbolicSparseColMatRef;
 use faer::{Accum, Conj, Mat, MatMut, MatRef, Par, Side};
 
 /// A precision the split factor works in (the Newton factor's double, or single as a
@@ -196,18 +196,7 @@ impl Half {
             }
         }
         let sym = SymbolicSparseColMatRef::new_checked(self.n, self.n, &self.col_ptr, None, &self.row_idx);
-        let ok = self
-            .symbolic
-            .factorize_numeric_llt(
-                &mut v.l,
-                SparseColMatRef::new(sym, &v.a),
-                Side::Lower,
-                Default::default(),
-                Par::Seq,
-                MemStack::new(&mut self.mem),
-                Default::default(),
-            )
-            .is_ok();
+        let ok = factorize(&self.symbolic, sym, &v.a, &mut v.l, &mut self.mem);
         if ok {
             let SymbolicCholeskyRaw::Supernodal(sn) = self.symbolic.raw() else { return false };
             let llt = SupernodalLltRef::new(sn, &v.l);

@@ -30,12 +30,12 @@
 //! [`TimeGrid::setup`] fail; CG reports negative curvature ([`super::cg::CgFailure`]): the caller adds
 //! a Levenberg shift μI and retries, as with the direct factor.
 
-use super::ordering::SpaceTime;
+use super::ordering::{factorize, SpaceTime};
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::sparse::linalg::cholesky::{
     factorize_symbolic_cholesky, CholeskySymbolicParams, LltRef, SymbolicCholesky, SymmetricOrdering,
 };
-use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
+use faer::sparse::SymbolicSparseColMatRef;
 use faer::{Conj, MatMut, Par, Side};
 
 /// The spatial block pattern shared by every slot: the lower triangle of Dₛ (column r:
@@ -277,17 +277,8 @@ impl TimeGrid {
         let sym = SymbolicSparseColMatRef::new_checked(pf, pf, &self.bp.lower_ptr, None, &self.bp.lower_rows);
         for level in &mut self.levels {
             for s in 0..level.n_slots {
-                let mat = SparseColMatRef::new(sym, &level.d[s * nl..(s + 1) * nl]);
-                let ok = self.symbolic.factorize_numeric_llt(
-                    &mut level.l[s * len_l..(s + 1) * len_l],
-                    mat,
-                    Side::Lower,
-                    Default::default(),
-                    Par::Seq,
-                    MemStack::new(&mut self.mem),
-                    Default::default(),
-                );
-                if ok.is_err() {
+                let (d, l) = (&level.d[s * nl..(s + 1) * nl], &mut level.l[s * len_l..(s + 1) * len_l]);
+                if !factorize(&self.symbolic, sym, d, l, &mut self.mem) {
                     return false;
                 }
             }
