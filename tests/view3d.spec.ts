@@ -116,7 +116,11 @@ test('disk → vase: solved in the worker, U shown, plays; the last frame looks 
   });
   await frames(page);
   await page.screenshot({ path: `${ARTIFACTS}/view3d-vase-preview.png` });
-  await page.locator('#play').click();
+  // Play on, unless the final result has arrived meanwhile and started playing itself (a
+  // click then would pause it): checked and clicked in one turn of the page.
+  await page.evaluate(() => {
+    if (document.body.dataset.playing !== 'true') document.querySelector<HTMLButtonElement>('#play')!.click();
+  });
   recordTiming('view3d: vase preview seen (steps, frames, level)', [during.preview?.steps, during.preview?.nFrames, during.preview?.level]);
   expect(during.solves).toBe(0);
   const pv = during.preview!;
